@@ -1,0 +1,13 @@
+# The livgo executable: the composition root. Commands come from the modules that own them.
+find_package(CLI11 REQUIRED)
+add_library(livgo_cli STATIC cli.cpp config_command.cpp program_options.cpp
+            ${PROJECT_SOURCE_DIR}/core/cli/time_command.cpp
+            ${PROJECT_SOURCE_DIR}/core/rtklib/cli/gnss_summary_command.cpp)
+target_include_directories(livgo_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(livgo_cli PRIVATE livgo_warnings PUBLIC livgo_core livgo_rtklib CLI11::CLI11)
+
+add_executable(livgo main.cpp)
+target_link_libraries(livgo PRIVATE livgo_cli livgo_warnings)
+target_compile_definitions(livgo PRIVATE LIVGO_VERSION="${PROJECT_VERSION}")
+# build/livgo, where the README and the Makefile say it is.
+set_target_properties(livgo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

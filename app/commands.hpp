@@ -1,0 +1,16 @@
+#pragma once
+// Every register function the livgo executable calls, one per command, grouped by the module
+// that owns the command.
+#include "app/cli.hpp"
+
+namespace livgo::cli {
+
+// app (the composition root owns the whole-program configuration)
+void register_config_command(CLI::App& app);
+
+// core
+void register_time_command(CLI::App& app);
+// core/rtklib: `livgo gnss summary` (the `gnss` group grows with the GNSS engine)
+void register_gnss_summary_command(CLI::App& app);
+
+}  // namespace livgo::cli

@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# livgo_add_test(NAME SOURCES... DEPS...): one GoogleTest executable, its cases registered
+# with ctest one by one. Tests find the shared real data through LIVGO_SHARED_DATA_DIR.
+function(livgo_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} livgo_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    LIVGO_SHARED_DATA_DIR="${LIVGO_SHARED_DATA_DIR}"
+    LIVGO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LIVGO_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(cli)

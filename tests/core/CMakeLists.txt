@@ -1,0 +1,6 @@
+livgo_add_test(core_tests
+  SOURCES time_test.cpp lie_test.cpp config_test.cpp types_test.cpp progress_test.cpp
+  DEPS livgo_core)
+livgo_add_test(rtklib_tests
+  SOURCES rtklib_adapter_test.cpp
+  DEPS livgo_rtklib)
