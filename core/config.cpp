@@ -139,11 +139,17 @@ void bind_matrix(SectionState& s, const char* key, Matrix& value) {
     for (int c = 0; c < cols; ++c) value(r, c) = numbers[static_cast<size_t>(r * cols + c)];
 }
 
-std::unique_ptr<SectionState> make_section(const detail::ConfigTree* tree, YAML::Node node,
+// yaml-cpp's Node::operator= writes through to the referenced node (and throws on a lookup of
+// a missing key), so nodes are only ever copy-constructed or reset() here, never assigned.
+YAML::Node defined_or_undefined(const YAML::Node& node) {
+  return node.IsDefined() ? node : YAML::Node(YAML::NodeType::Undefined);
+}
+
+std::unique_ptr<SectionState> make_section(const detail::ConfigTree* tree, const YAML::Node& node,
                                            std::string path, bool reading) {
   auto state = std::make_unique<SectionState>();
   state->tree = tree;
-  state->node = std::move(node);
+  state->node.reset(defined_or_undefined(node));
   state->path = std::move(path);
   state->reading = reading;
   return state;
@@ -176,7 +182,7 @@ Config Config::from_string(const std::string& yaml_text, const std::string& sour
     throw InputError(source_name, "expected a mapping of sections at the top level, got " +
                                       describe(root));
   }
-  config.tree_->root = root;
+  config.tree_->root.reset(root);
   return config;
 }
 
@@ -209,20 +215,17 @@ void Config::apply_override(const std::string& assignment) {
   } catch (const YAML::ParserException& e) {
     throw Error("--set " + assignment + ": cannot parse value: " + e.msg);
   }
-  // yaml-cpp nodes are references: walk down, creating mappings as needed.
-  std::vector<YAML::Node> chain{tree_->root};
+  // Walk down from the root (nodes are references), creating mappings as needed.
+  YAML::Node current = tree_->root;
   for (size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node next = chain.back()[parts[i]];
-    if (next.IsDefined() && !next.IsNull() && !next.IsMap()) {
+    YAML::Node child = current[parts[i]];
+    if (child.IsDefined() && !child.IsNull() && !child.IsMap()) {
       throw Error("--set " + assignment + ": '" + parts[i] + "' is not a section");
     }
-    if (!next.IsDefined() || next.IsNull()) {
-      chain.back()[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      next = chain.back()[parts[i]];
-    }
-    chain.push_back(next);
+    if (!child.IsDefined() || child.IsNull()) child = YAML::Node(YAML::NodeType::Map);
+    current.reset(child);
   }
-  chain.back()[parts.back()] = value;
+  current[parts.back()] = value;
   tree_->overrides[path] = assignment;
 }
 

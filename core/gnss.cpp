@@ -50,7 +50,7 @@ std::optional<GnssSystem> system_from_letter(char letter) {
 }
 
 std::string SatelliteId::to_string() const {
-  const int number = system == GnssSystem::sbas ? prn - 100 : prn;
+  const int number = prn;
   std::string out(1, system_letter(system));
   if (number < 10) out += '0';
   out += std::to_string(number);
@@ -66,8 +66,7 @@ std::optional<SatelliteId> SatelliteId::parse(const std::string& text) {
     if (!std::isdigit(static_cast<unsigned char>(text[i]))) return std::nullopt;
     number = number * 10 + (text[i] - '0');
   }
-  if (*system == GnssSystem::sbas) number += 100;
-  if (number <= 0 || number > 255) return std::nullopt;
+  if (number <= 0 || number > 99) return std::nullopt;
   return SatelliteId{*system, static_cast<std::uint8_t>(number)};
 }
 

@@ -24,9 +24,11 @@ std::optional<GnssSystem> system_from_letter(char letter);
 
 struct SatelliteId {
   GnssSystem system = GnssSystem::gps;
-  std::uint8_t prn = 0;  // as in RINEX: G01 -> 1, SBAS S20 -> 120 is written as prn 120
+  // The satellite number as RINEX writes it: G01 -> 1, J01 -> 1 (QZSS PRN 193), S20 -> 20
+  // (SBAS PRN 120). The RTKLIB adapter maps the offsets.
+  std::uint8_t prn = 0;
 
-  std::string to_string() const;  // "G05", "E11", "S120" -> "S20" as in RINEX (prn - 100)
+  std::string to_string() const;  // "G05", "E11", "S20", "J01"
   // Parses "G05", "R7", "E11" ... ; nullopt when malformed.
   static std::optional<SatelliteId> parse(const std::string& text);
   friend bool operator==(SatelliteId a, SatelliteId b) {

@@ -78,6 +78,17 @@ int rtklib_system(GnssSystem system) {
   return SYS_NONE;
 }
 
+// RTKLIB numbers SBAS and QZSS by PRN (120-158, 193-202); RINEX and SatelliteId by the
+// short number (S20, J01).
+int rinex_number_offset(GnssSystem system) {
+  return system == GnssSystem::sbas ? 100 : system == GnssSystem::qzss ? 192 : 0;
+}
+
+SatelliteId make_satellite_id(int sys, int rtklib_prn) {
+  const GnssSystem system = system_of_rtklib(sys);
+  return SatelliteId{system, static_cast<std::uint8_t>(rtklib_prn - rinex_number_offset(system))};
+}
+
 std::string trimmed(const char* text, size_t max_len) {
   std::string s(text, strnlen(text, max_len));
   const auto b = s.find_first_not_of(" \t");
@@ -91,7 +102,7 @@ std::vector<GnssObservation> convert_observations(const obsd_t& o, const nav_t* 
   int prn = 0;
   const int sys = satsys(o.sat, &prn);
   if (sys == SYS_NONE) return out;
-  const SatelliteId sat{system_of_rtklib(sys), static_cast<std::uint8_t>(prn)};
+  const SatelliteId sat = make_satellite_id(sys, prn);
   for (int f = 0; f < NFREQ + NEXOBS; ++f) {
     if (o.code[f] == CODE_NONE) continue;
     GnssObservation obs;
@@ -142,7 +153,7 @@ Time from_rtklib(gtime_t g) { return from_gtime(GTime{static_cast<std::int64_t>(
 
 int satellite_number(SatelliteId id) {
   std::lock_guard<std::mutex> guard(rtklib_mutex());
-  return satno(rtklib_system(id.system), id.prn);
+  return satno(rtklib_system(id.system), id.prn + rinex_number_offset(id.system));
 }
 
 std::optional<SatelliteId> satellite_id(int number) {
@@ -150,7 +161,7 @@ std::optional<SatelliteId> satellite_id(int number) {
   int prn = 0;
   const int sys = satsys(number, &prn);
   if (sys == SYS_NONE) return std::nullopt;
-  return SatelliteId{system_of_rtklib(sys), static_cast<std::uint8_t>(prn)};
+  return make_satellite_id(sys, prn);
 }
 
 // ---- Navigation ----

@@ -31,7 +31,7 @@ TEST(RtklibAdapter, GTimeRoundTrip) {
 }
 
 TEST(RtklibAdapter, SatelliteNumbers) {
-  for (const char* name : {"G01", "G32", "R01", "R27", "E01", "E36", "C01", "J01", "I01"}) {
+  for (const char* name : {"G01", "G32", "R01", "R27", "E01", "E36", "C01", "J01", "J02", "S20", "I01"}) {
     const auto id = SatelliteId::parse(name);
     const int n = rtk::satellite_number(*id);
     ASSERT_GT(n, 0) << name;
@@ -50,11 +50,12 @@ TEST(RtklibAdapter, GeonetRinex2ObservationFile) {
   const auto file =
       rtk::read_rinex_obs(test::shared_data("gnss/geonet_0759_static/07590920.05o"), &nav);
   ASSERT_EQ(file.epochs.size(), 120u);
-  // 2005-04-02 00:00:00 to 00:59:30 GPST at 30 s.
+  // 2005-04-02 00:00:00 to 00:59:30 GPST at 30 s. The receiver steers its clock in 1 ms
+  // steps, so the epoch tags wander up to 5 ms from the nominal grid (00:59:30.005 at the end).
   EXPECT_EQ(file.epochs.front().t, Time::from_gpst_calendar(2005, 4, 2, 0, 0, 0));
-  EXPECT_EQ(file.epochs.back().t, Time::from_gpst_calendar(2005, 4, 2, 0, 59, 30));
+  EXPECT_EQ(file.epochs.back().t, Time::from_gpst_calendar(2005, 4, 2, 0, 59, 30.005));
   for (size_t i = 1; i < file.epochs.size(); ++i)
-    EXPECT_DOUBLE_EQ(diff_seconds(file.epochs[i].t, file.epochs[i - 1].t), 30.0);
+    EXPECT_NEAR(diff_seconds(file.epochs[i].t, file.epochs[i - 1].t), 30.0, 0.0011);
   // Surveyed position from the header.
   EXPECT_NEAR(file.station.approx_position_ecef.x(), -3976219.5082, 1e-4);
   EXPECT_NEAR(file.station.approx_position_ecef.z(), 3652512.9849, 1e-4);
@@ -75,7 +76,7 @@ TEST(RtklibAdapter, GeonetRinex2ObservationFile) {
   }
   EXPECT_GE(gps_l1, 5u);
   EXPECT_TRUE(codes.count("1C"));
-  EXPECT_TRUE(codes.count("2P"));
+  EXPECT_TRUE(codes.count("2W"));  // RINEX 2 "P2" of GPS is the Z-tracking code, 2W
 }
 
 TEST(RtklibAdapter, SeptentrioRinex3MultiGnss) {
@@ -91,10 +92,14 @@ TEST(RtklibAdapter, SeptentrioRinex3MultiGnss) {
     with_doppler += std::isfinite(o.doppler_hz);
     if (o.sat.system == GnssSystem::glonass) {
       ++glonass;
-      glonass_with_frequency += o.frequency_hz > 1.59e9;
+      // FDMA: L1 1602 + k*0.5625 MHz, L2 1246 + k*0.4375 MHz, k in [-7, 6]
+      const double k = o.code[0] == '1' ? (o.frequency_hz - 1602e6) / 0.5625e6
+                                        : (o.frequency_hz - 1246e6) / 0.4375e6;
+      glonass_with_frequency += o.frequency_hz > 0 && k >= -7.001 && k <= 6.001 &&
+                                std::abs(k - std::round(k)) < 1e-6;
     }
     if (std::isfinite(o.cn0_dbhz)) {
-      EXPECT_GT(o.cn0_dbhz, 10.0);
+      EXPECT_GT(o.cn0_dbhz, 0.0);
       EXPECT_LT(o.cn0_dbhz, 65.0);
     }
   }

@@ -16,7 +16,7 @@ TEST(SatelliteId, ParsesAndPrintsRinexNames) {
     ASSERT_TRUE(id) << name;
     EXPECT_EQ(id->to_string(), name);
   }
-  EXPECT_EQ(SatelliteId::parse("S20")->prn, 120);
+  EXPECT_EQ(SatelliteId::parse("S20")->prn, 20);
   EXPECT_EQ(SatelliteId::parse("G5")->to_string(), "G05");
   for (const char* bad : {"", "G", "X01", "G0x", "G00", "G12345"})
     EXPECT_FALSE(SatelliteId::parse(bad)) << bad;
