@@ -1,0 +1,3 @@
+a.nested.x=5
+a:
+  i: notanint
