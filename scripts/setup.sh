@@ -15,6 +15,10 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   # GNSS (RTKLIB library + rnx2rtkp reference tools)
   librtklib-dev librtklib1 rtklib
+  # simulator: ray casting, JPEG images, ROS1 bags (+ Debian's python rosbag as the
+  # independent reader in tests), geodesy
+  libembree-dev libopencv-dev librosbag-dev libsensor-msgs-dev libstd-msgs-dev python3-rosbag
+  libgeographiclib-dev libproj-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # plotting (eval) via Debian's python
