@@ -31,3 +31,7 @@ target_include_directories(rtklib_debian SYSTEM INTERFACE ${RTKLIB_INCLUDE_DIR})
 target_compile_definitions(rtklib_debian INTERFACE
   TRACE ENAGLO ENAGAL ENAQZS ENACMP ENAIRN NFREQ=5 NEXOBS=3)
 target_link_libraries(rtklib_debian INTERFACE ${RTKLIB_LIBRARY} m)
+
+# GeographicLib ships only a find module (in its own share folder).
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)

@@ -4,3 +4,4 @@ livgo_add_library(livgo_core
   DEPS Eigen3::Eigen yaml-cpp spdlog::spdlog)
 
 add_subdirectory(rtklib)
+add_subdirectory(geodesy)
