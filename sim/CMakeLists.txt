@@ -1,0 +1,6 @@
+# The sample-log generator (`livgo simulate`).
+find_package(embree 3 REQUIRED)
+livgo_add_library(livgo_sim
+  SOURCES world.cpp lidar_simulator.cpp
+  DEPS livgo_core livgo_geodesy livgo_rtklib)
+target_link_libraries(livgo_sim PRIVATE embree)

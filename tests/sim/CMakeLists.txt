@@ -1,0 +1,3 @@
+livgo_add_test(sim_tests
+  SOURCES world_lidar_test.cpp
+  DEPS livgo_sim)
