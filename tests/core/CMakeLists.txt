@@ -1,5 +1,6 @@
 livgo_add_test(core_tests
   SOURCES time_test.cpp lie_test.cpp config_test.cpp types_test.cpp progress_test.cpp
+          staged_folder_test.cpp
   DEPS livgo_core)
 livgo_add_test(geodesy_tests SOURCES geodesy_test.cpp DEPS livgo_geodesy)
 livgo_add_test(rtklib_tests
