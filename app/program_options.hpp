@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "core/rig.hpp"
 
 namespace livgo::cli {
 
@@ -16,11 +17,13 @@ struct LogOptions {
 
 struct ProgramOptions {
   LogOptions log;
+  RigOptions rig;
 
   // Visits (section name, options) for every section.
   template <class Visitor>
   void for_each_section(Visitor&& visit) {
     visit("log", log);
+    visit("rig", rig);
   }
 };
 

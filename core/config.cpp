@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -102,10 +103,18 @@ void bind_value(SectionState& s, const char* key, T& value, const char* expected
   if (node.IsDefined()) value = scalar_as<T>(s, key, node, expected);
 }
 
+// 15 significant digits: exact for any value a person typed, without yaml-cpp's 17-digit
+// noise (0.00024000000000000001).
+YAML::Node number_node(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.15g", value);
+  return YAML::Node(std::string(text));
+}
+
 template <int N>
 YAML::Node flow_list(const double* data) {
   YAML::Node list(YAML::NodeType::Sequence);
-  for (int i = 0; i < N; ++i) list.push_back(data[i]);
+  for (int i = 0; i < N; ++i) list.push_back(number_node(data[i]));
   list.SetStyle(YAML::EmitterStyle::Flow);
   return list;
 }
@@ -278,10 +287,10 @@ ConfigSection::ConfigSection(ConfigSection&&) noexcept = default;
 bool ConfigSection::reading() const { return state_->reading; }
 
 void ConfigSection::field(const char* key, double& value, const char*) {
-  bind_value(*state_, key, value, "a number", [](double v) { return YAML::Node(v); });
+  bind_value(*state_, key, value, "a number", [](double v) { return number_node(v); });
 }
 void ConfigSection::field(const char* key, float& value, const char*) {
-  bind_value(*state_, key, value, "a number", [](float v) { return YAML::Node(v); });
+  bind_value(*state_, key, value, "a number", [](float v) { return number_node(v); });
 }
 void ConfigSection::field(const char* key, int& value, const char*) {
   bind_value(*state_, key, value, "an integer", [](int v) { return YAML::Node(v); });
@@ -301,7 +310,7 @@ void ConfigSection::field(const char* key, std::vector<double>& value, const cha
   if (!s.reading) {
     s.declared.insert(key);
     YAML::Node list(YAML::NodeType::Sequence);
-    for (double v : value) list.push_back(v);
+    for (double v : value) list.push_back(number_node(v));
     list.SetStyle(YAML::EmitterStyle::Flow);
     s.node[key] = list;
     return;
