@@ -249,6 +249,8 @@ ConfigSection Config::open_section(const std::string& name) const {
   return ConfigSection(make_section(tree_.get(), node, name, true));
 }
 
+void Config::ignore_section(const std::string& name) const { tree_->read_sections.insert(name); }
+
 void Config::check_all_sections_read() const {
   for (const auto& entry : tree_->root) {
     const std::string name = entry.first.Scalar();

@@ -61,6 +61,10 @@ class Config {
   template <class Options>
   void read(const std::string& section_name, Options& options) const;
 
+  // Marks a top-level section as accepted without reading it (e.g. the truth and timeline
+  // that an earlier run wrote next to its options).
+  void ignore_section(const std::string& name) const;
+
   // After every module has read its sections: top-level sections nobody read are errors
   // (a misspelt section name would otherwise be ignored silently).
   void check_all_sections_read() const;

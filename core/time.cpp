@@ -1,5 +1,7 @@
 #include "core/time.hpp"
 
+#include <cstdio>
+
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -194,5 +196,19 @@ std::string Time::to_iso_gpst() const {
 Time Time::add_seconds(double delta_s) const { return Time(ns_ + seconds_to_ns(delta_s)); }
 
 double diff_seconds(Time a, Time b) { return ns_to_seconds(diff_ns(a, b)); }
+
+std::optional<Time> Time::parse_iso(const std::string& text, bool gpst) {
+  int y, mo, d, h, mi, consumed = 0;
+  double s;
+  if (std::sscanf(text.c_str(), "%4d-%2d-%2d%*1[T ]%2d:%2d:%lf%n", &y, &mo, &d, &h, &mi, &s,
+                  &consumed) != 6)
+    return std::nullopt;
+  std::string rest = text.substr(static_cast<size_t>(consumed));
+  if (rest == "Z" && !gpst) rest.clear();
+  if (!rest.empty() || mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || s < 0 ||
+      s >= 61)
+    return std::nullopt;
+  return gpst ? from_gpst_calendar(y, mo, d, h, mi, s) : from_utc_calendar(y, mo, d, h, mi, s);
+}
 
 }  // namespace livgo

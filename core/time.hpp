@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace livgo {
@@ -54,6 +55,10 @@ class Time {
   // GPST as seconds since 1970-01-01 counted in the GPS scale (GPS epoch = 315964800), the
   // RTKLIB gtime_t {time, sec} convention. frac_sec may be any value, including negative.
   static Time from_gpst_unix(int64_t unix_like_sec, double frac_sec);
+
+  // "YYYY-MM-DDTHH:MM:SS[.fff][Z]" (a space may replace the T) in UTC, or in GPST when
+  // `gpst` (then without Z). nullopt when malformed.
+  static std::optional<Time> parse_iso(const std::string& text, bool gpst = false);
 
   // GPS-UTC in seconds in effect at the given UTC instant (0 before 1981-07-01).
   static int leap_seconds_at_utc(int64_t unix_ns);

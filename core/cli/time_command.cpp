@@ -24,22 +24,6 @@ struct TimeArgs {
   std::optional<double> unix_seconds;
 };
 
-// "YYYY-MM-DDTHH:MM:SS[.fff][Z]" (a space instead of T is accepted).
-std::optional<Time> parse_iso(const std::string& text, bool gpst) {
-  int y, mo, d, h, mi, consumed = 0;
-  double s;
-  if (std::sscanf(text.c_str(), "%4d-%2d-%2d%*1[T ]%2d:%2d:%lf%n", &y, &mo, &d, &h, &mi, &s,
-                  &consumed) != 6)
-    return std::nullopt;
-  std::string rest = text.substr(static_cast<size_t>(consumed));
-  if (rest == "Z" && !gpst) rest.clear();
-  if (!rest.empty() || mo < 1 || mo > 12 || d < 1 || d > 31 || h > 23 || mi > 59 || s < 0 ||
-      s >= 61)
-    return std::nullopt;
-  return gpst ? Time::from_gpst_calendar(y, mo, d, h, mi, s)
-              : Time::from_utc_calendar(y, mo, d, h, mi, s);
-}
-
 void print(Time t) {
   const WeekTow wt = t.to_week_tow();
   char line[256];
@@ -81,7 +65,7 @@ void register_time_command(CLI::App& app) {
     } else if (args->unix_seconds) {
       t = Time::from_utc_ns(static_cast<int64_t>(std::llround(*args->unix_seconds * 1e9)));
     } else if (!args->when.empty()) {
-      const auto parsed = parse_iso(args->when, args->scale == "gpst");
+      const auto parsed = Time::parse_iso(args->when, args->scale == "gpst");
       if (!parsed) {
         throw CLI::ValidationError("when", "'" + args->when +
                                                "' is not an ISO date-time like "

@@ -267,3 +267,19 @@ TEST(TimeTest, GpstUnixNormalizesFractionIntoUnitInterval) {
 
 }  // namespace
 }  // namespace livgo
+
+namespace livgo {
+namespace {
+
+TEST(TimeParse, IsoUtcAndGpst) {
+  EXPECT_EQ(Time::parse_iso("2017-01-01T00:00:00Z"), Time::from_utc_calendar(2017, 1, 1, 0, 0, 0));
+  EXPECT_EQ(Time::parse_iso("2017-01-01 00:00:00.5"),
+            Time::from_utc_calendar(2017, 1, 1, 0, 0, 0.5));
+  EXPECT_EQ(Time::parse_iso("2005-04-02T00:00:00", true), Time::from_week_tow(1316, 518400));
+  for (const char* bad : {"", "2017-01-01", "2017-13-01T00:00:00Z", "2017-01-01T00:00:00Zx",
+                          "2005-04-02T00:00:00Z" /* no Z in GPST */})
+    EXPECT_FALSE(Time::parse_iso(bad, std::string(bad).find("2005") == 0)) << bad;
+}
+
+}  // namespace
+}  // namespace livgo

@@ -1,0 +1,28 @@
+# Generates OUTPUT, a C++ file defining
+#   const std::vector<std::pair<std::string, std::string>>& livgo::sim::builtin_presets()
+# from every config/sim/*.yaml, so `livgo simulate --scenario NAME` works from any folder and
+# in an installed or containerised binary. Run as: cmake -DSOURCE_DIR=.. -DOUTPUT=.. -P this.
+file(GLOB presets "${SOURCE_DIR}/config/sim/*.yaml")
+list(SORT presets)
+set(body "")
+foreach(preset ${presets})
+  get_filename_component(name "${preset}" NAME_WE)
+  file(READ "${preset}" text)
+  string(APPEND body "      {\"${name}\", R\"livgo_preset(${text})livgo_preset\"},\n")
+endforeach()
+file(WRITE "${OUTPUT}.tmp" "// Generated from config/sim/*.yaml by cmake/EmbedPresets.cmake. Do not edit.
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace livgo::sim {
+
+const std::vector<std::pair<std::string, std::string>>& builtin_presets() {
+  static const std::vector<std::pair<std::string, std::string>> presets{
+${body}  };
+  return presets;
+}
+
+}  // namespace livgo::sim
+")
+file(COPY_FILE "${OUTPUT}.tmp" "${OUTPUT}" ONLY_IF_DIFFERENT)
