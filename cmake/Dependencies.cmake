@@ -35,3 +35,15 @@ target_link_libraries(rtklib_debian INTERFACE ${RTKLIB_LIBRARY} m)
 # GeographicLib ships only a find module (in its own share folder).
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
+
+# ROS 1 bags (rosmsg/): Debian's librosbag-storage-dev (rosbag::Bag/View; librosbag itself,
+# record/play, would pull roscpp) and roscpp_serialization. Their catkin configs need Debian's
+# python3 (-DPython3_EXECUTABLE=/usr/bin/python3, as the Makefile passes). bag.h includes
+# pluginlib, whose include folders come in rosbag_storage_INCLUDE_DIRS.
+find_package(rosbag_storage REQUIRED)
+find_package(roscpp_serialization REQUIRED)
+add_library(ros1_bag_debian INTERFACE IMPORTED)
+target_include_directories(ros1_bag_debian SYSTEM INTERFACE
+  ${rosbag_storage_INCLUDE_DIRS} ${roscpp_serialization_INCLUDE_DIRS})
+target_link_libraries(ros1_bag_debian INTERFACE
+  ${rosbag_storage_LIBRARIES} ${roscpp_serialization_LIBRARIES})

@@ -17,7 +17,8 @@ packages=(
   librtklib-dev librtklib1 rtklib
   # simulator: ray casting, JPEG images, ROS1 bags (+ Debian's python rosbag as the
   # independent reader in tests), geodesy
-  libembree-dev libopencv-dev librosbag-dev libsensor-msgs-dev libstd-msgs-dev python3-rosbag
+  libembree-dev libopencv-dev librosbag-storage-dev libsensor-msgs-dev
+  libstd-msgs-dev python3-rosbag python3-genmsg
   libgeographiclib-dev libproj-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
