@@ -32,6 +32,7 @@ set(LIVGO_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the shared real GNSS/LiDAR recordings")
 
 add_subdirectory(core)
+add_subdirectory(rosmsg)
 add_subdirectory(sim)
 add_subdirectory(app)
 

@@ -24,26 +24,46 @@ SatelliteId satellite_of(int sat) {
   const int sys = satsys(sat, &prn);
   GnssSystem system = GnssSystem::gps;
   switch (sys) {
-    case SYS_GLO: system = GnssSystem::glonass; break;
-    case SYS_GAL: system = GnssSystem::galileo; break;
-    case SYS_CMP: system = GnssSystem::beidou; break;
-    case SYS_QZS: system = GnssSystem::qzss; break;
-    case SYS_SBS: system = GnssSystem::sbas; break;
-    case SYS_IRN: system = GnssSystem::irnss; break;
-    default: break;
+    case SYS_GLO:
+      system = GnssSystem::glonass;
+      break;
+    case SYS_GAL:
+      system = GnssSystem::galileo;
+      break;
+    case SYS_CMP:
+      system = GnssSystem::beidou;
+      break;
+    case SYS_QZS:
+      system = GnssSystem::qzss;
+      break;
+    case SYS_SBS:
+      system = GnssSystem::sbas;
+      break;
+    case SYS_IRN:
+      system = GnssSystem::irnss;
+      break;
+    default:
+      break;
   }
   return SatelliteId{system, static_cast<std::uint8_t>(prn - rtklib_prn_offset(system))};
 }
 
 int rtklib_system(GnssSystem system) {
   switch (system) {
-    case GnssSystem::gps: return SYS_GPS;
-    case GnssSystem::glonass: return SYS_GLO;
-    case GnssSystem::galileo: return SYS_GAL;
-    case GnssSystem::beidou: return SYS_CMP;
-    case GnssSystem::qzss: return SYS_QZS;
-    case GnssSystem::sbas: return SYS_SBS;
-    case GnssSystem::irnss: return SYS_IRN;
+    case GnssSystem::gps:
+      return SYS_GPS;
+    case GnssSystem::glonass:
+      return SYS_GLO;
+    case GnssSystem::galileo:
+      return SYS_GAL;
+    case GnssSystem::beidou:
+      return SYS_CMP;
+    case GnssSystem::qzss:
+      return SYS_QZS;
+    case GnssSystem::sbas:
+      return SYS_SBS;
+    case GnssSystem::irnss:
+      return SYS_IRN;
   }
   return SYS_NONE;
 }
@@ -76,9 +96,17 @@ WeekTow ephemeris_week_tow(GnssSystem system, Time gpst) {
 double rinex_nav_value(double value, int significant_digits) {
   // The same arithmetic as RTKLIB's outnavf_n, then what its str2num does with the text.
   const double e = std::fabs(value) < 1e-99 ? 0.0 : std::floor(std::log10(std::fabs(value)) + 1.0);
-  char text[64];
-  std::snprintf(text, sizeof(text), "%s0.%0*.0fE%+03.0f", value < 0.0 ? "-" : "",
-                significant_digits, std::fabs(value) / std::pow(10.0, e - significant_digits), e);
+  char digits[64];
+  std::snprintf(digits, sizeof(digits), "%0*.0f", significant_digits,
+                std::fabs(value) / std::pow(10.0, e - significant_digits));
+  char text[80];
+  if (static_cast<int>(std::strlen(digits)) > significant_digits) {
+    // The mantissa rounded up to 10^n: RTKLIB would print one digit too many and shift every
+    // following column (its reader then sees value / 10). The value that writes cleanly is 10^e.
+    std::snprintf(text, sizeof(text), "%s0.1E%+03.0f", value < 0.0 ? "-" : "", e + 1.0);
+  } else {
+    std::snprintf(text, sizeof(text), "%s0.%sE%+03.0f", value < 0.0 ? "-" : "", digits, e);
+  }
   return std::strtod(text, nullptr);
 }
 

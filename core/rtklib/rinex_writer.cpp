@@ -25,26 +25,40 @@ constexpr const char* kProgram = "livgo";
 // RTKLIB's per-system tables in rnxopt_t run G R E J S C I.
 int table_index(GnssSystem system) {
   switch (system) {
-    case GnssSystem::gps: return 0;
-    case GnssSystem::glonass: return 1;
-    case GnssSystem::galileo: return 2;
-    case GnssSystem::qzss: return 3;
-    case GnssSystem::sbas: return 4;
-    case GnssSystem::beidou: return 5;
-    case GnssSystem::irnss: return 6;
+    case GnssSystem::gps:
+      return 0;
+    case GnssSystem::glonass:
+      return 1;
+    case GnssSystem::galileo:
+      return 2;
+    case GnssSystem::qzss:
+      return 3;
+    case GnssSystem::sbas:
+      return 4;
+    case GnssSystem::beidou:
+      return 5;
+    case GnssSystem::irnss:
+      return 6;
   }
   return 0;
 }
 
 int rtklib_system(GnssSystem system) {
   switch (system) {
-    case GnssSystem::gps: return SYS_GPS;
-    case GnssSystem::glonass: return SYS_GLO;
-    case GnssSystem::galileo: return SYS_GAL;
-    case GnssSystem::beidou: return SYS_CMP;
-    case GnssSystem::qzss: return SYS_QZS;
-    case GnssSystem::sbas: return SYS_SBS;
-    case GnssSystem::irnss: return SYS_IRN;
+    case GnssSystem::gps:
+      return SYS_GPS;
+    case GnssSystem::glonass:
+      return SYS_GLO;
+    case GnssSystem::galileo:
+      return SYS_GAL;
+    case GnssSystem::beidou:
+      return SYS_CMP;
+    case GnssSystem::qzss:
+      return SYS_QZS;
+    case GnssSystem::sbas:
+      return SYS_SBS;
+    case GnssSystem::irnss:
+      return SYS_IRN;
   }
   return SYS_NONE;
 }
@@ -61,7 +75,8 @@ void copy_text(char* dest, size_t size, const std::string& text) {
 class OutputFile {
  public:
   explicit OutputFile(const std::string& path) : path_(path), fp_(std::fopen(path.c_str(), "w")) {
-    if (!fp_) throw InputError(path, std::string("cannot open for writing: ") + std::strerror(errno));
+    if (!fp_)
+      throw InputError(path, std::string("cannot open for writing: ") + std::strerror(errno));
   }
   ~OutputFile() {
     if (fp_) std::fclose(fp_);
@@ -106,7 +121,8 @@ struct TypesPresent {
 
 double median_interval(const std::vector<GnssEpoch>& epochs) {
   std::vector<double> d;
-  for (size_t i = 1; i < epochs.size(); ++i) d.push_back(diff_seconds(epochs[i].t, epochs[i - 1].t));
+  for (size_t i = 1; i < epochs.size(); ++i)
+    d.push_back(diff_seconds(epochs[i].t, epochs[i - 1].t));
   if (d.empty()) return 0.0;
   std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
   return std::round(d[d.size() / 2] * 1000.0) / 1000.0;
@@ -152,9 +168,10 @@ std::vector<obsd_t> to_obsd(const std::string& path, const GnssEpoch& epoch) {
     d.P[slot] = std::isfinite(o.pseudorange_m) ? o.pseudorange_m : 0.0;
     d.L[slot] = std::isfinite(o.carrier_phase_cycles) ? o.carrier_phase_cycles : 0.0;
     d.D[slot] = std::isfinite(o.doppler_hz) ? static_cast<float>(o.doppler_hz) : 0.0f;
-    d.SNR[slot] = std::isfinite(o.cn0_dbhz)
-                      ? static_cast<uint16_t>(std::clamp(std::lround(o.cn0_dbhz / SNR_UNIT), 0L, 65535L))
-                      : 0;
+    d.SNR[slot] =
+        std::isfinite(o.cn0_dbhz)
+            ? static_cast<uint16_t>(std::clamp(std::lround(o.cn0_dbhz / SNR_UNIT), 0L, 65535L))
+            : 0;
     d.LLI[slot] = o.lli & (kLliSlip | kLliHalfCycle);
   }
   std::vector<obsd_t> out;
@@ -227,7 +244,8 @@ void write_rinex_obs(const std::string& path, const ObservationFile& file) {
 
   HeaderNav header_nav;
   for (const auto& [slot, k] : glonass_channels) {
-    if (slot >= 1 && slot <= MAXPRNGLO && k >= -7 && k <= 6) header_nav.nav.glo_fcn[slot - 1] = k + 8;
+    if (slot >= 1 && slot <= MAXPRNGLO && k >= -7 && k <= 6)
+      header_nav.nav.glo_fcn[slot - 1] = k + 8;
   }
 
   OutputFile out(path);

@@ -15,13 +15,20 @@ int rinex_offset(GnssSystem system) {
 
 int rtklib_system(GnssSystem system) {
   switch (system) {
-    case GnssSystem::gps: return SYS_GPS;
-    case GnssSystem::glonass: return SYS_GLO;
-    case GnssSystem::galileo: return SYS_GAL;
-    case GnssSystem::beidou: return SYS_CMP;
-    case GnssSystem::qzss: return SYS_QZS;
-    case GnssSystem::sbas: return SYS_SBS;
-    case GnssSystem::irnss: return SYS_IRN;
+    case GnssSystem::gps:
+      return SYS_GPS;
+    case GnssSystem::glonass:
+      return SYS_GLO;
+    case GnssSystem::galileo:
+      return SYS_GAL;
+    case GnssSystem::beidou:
+      return SYS_CMP;
+    case GnssSystem::qzss:
+      return SYS_QZS;
+    case GnssSystem::sbas:
+      return SYS_SBS;
+    case GnssSystem::irnss:
+      return SYS_IRN;
   }
   return SYS_NONE;
 }
@@ -133,7 +140,8 @@ double satellite_code_bias_m(const Navigation& navigation, SatelliteId sat,
       if (band == '2') return e->tgd[0] * CLIGHT;
       if (band == '7') return e->tgd[1] * CLIGHT;
       return 0.0;
-    default: return 0.0;
+    default:
+      return 0.0;
   }
 }
 

@@ -30,8 +30,8 @@ struct SatelliteState {
 // toe not yet in the past). Holds rtklib_mutex().
 std::optional<SatelliteState> satellite_state(const Navigation& navigation, SatelliteId sat,
                                               Time transmit_time, Time ephemeris_time);
-inline std::optional<SatelliteState> satellite_state(const Navigation& navigation,
-                                                     SatelliteId sat, Time transmit_time) {
+inline std::optional<SatelliteState> satellite_state(const Navigation& navigation, SatelliteId sat,
+                                                     Time transmit_time) {
   return satellite_state(navigation, sat, transmit_time, transmit_time);
 }
 
@@ -40,8 +40,7 @@ std::vector<SatelliteId> satellites_in(const Navigation& navigation);
 
 // Carrier frequency of a signal (RINEX 3 code without the type letter, "1C", "7Q", ...),
 // GLONASS FDMA channel from the navigation data; 0 when unknown (RTKLIB sat2freq).
-double signal_frequency_hz(const Navigation& navigation, SatelliteId sat,
-                           std::array<char, 2> code);
+double signal_frequency_hz(const Navigation& navigation, SatelliteId sat, std::array<char, 2> code);
 
 // The satellite's group delay contained in the pseudorange of this signal, m, from the
 // broadcast TGD/BGD (RTKLIB gettgd: first record of the satellite). On the first band it is
@@ -54,7 +53,8 @@ double satellite_code_bias_m(const Navigation& navigation, SatelliteId sat,
 // Geometric range with the Sagnac (earth rotation) correction, exactly RTKLIB's geodist:
 // |rs - rr| + OMGE (xs yr - ys xr) / c. `line_of_sight` receives the unit vector rr -> rs.
 // Returns a negative value for a satellite position inside the earth.
-double geometric_range_m(const Eigen::Vector3d& satellite_ecef, const Eigen::Vector3d& receiver_ecef,
+double geometric_range_m(const Eigen::Vector3d& satellite_ecef,
+                         const Eigen::Vector3d& receiver_ecef,
                          Eigen::Vector3d* line_of_sight = nullptr);
 
 // Earth rotation rate RTKLIB uses in geodist (IS-GPS-200), rad/s.
