@@ -15,7 +15,7 @@
 //
 // The same bind() reads a section (keys absent from the file keep their defaults), writes the
 // effective values back for `livgo config show`, and lists what the section accepts. A key
-// the struct does not declare, or a value of the wrong type, is an InputError naming the file,
+// the struct does not declare, or a value of the wrong type, is a livgo::Error naming the file,
 // the line and the key. yaml-cpp stays out of this header.
 #include <Eigen/Core>
 #include <map>

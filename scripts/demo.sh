@@ -1,28 +1,33 @@
 #!/usr/bin/env bash
-# `make demo`: runs what livgo can do so far on a built-in sample. Grows with every module
-# (simulator -> map -> eval); today: the CLI, the configuration check, time conversions and a
-# RINEX summary through the RTKLIB adapter.
+# `make demo`: what livgo can do so far, on a built-in sample. Grows with every module
+# (simulate -> map -> eval); today: simulate a short campus walk, then look at what came out.
 set -euo pipefail
 build=${1:-build}
 livgo="$build/livgo"
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+out="$build/demo"
 
 step() { printf '\n== %s\n' "$*"; }
 
 step "livgo --version"
 "$livgo" --version
-step "livgo config check --config config/example.yaml"
-"$livgo" config check --config "$root/config/example.yaml"
-step "livgo config show --config config/example.yaml --set log.level=debug"
-"$livgo" config show --config "$root/config/example.yaml" --set log.level=debug
+step "livgo simulate --scenario campus --duration 20 -o $out/campus"
+"$livgo" simulate --scenario campus --duration 20 --force -o "$out/campus"
+ls -l "$out/campus"
+step "livgo config check --config $out/campus/livgo.yaml (the rig description the simulator wrote)"
+"$livgo" config check --config "$out/campus/livgo.yaml"
+step "livgo gnss summary $out/campus/gnss.obs"
+"$livgo" gnss summary "$out/campus/gnss.obs" --nav "$out/campus/gnss.nav"
+step "timeline of $out/campus/scenario.yaml"
+sed -n '/^timeline:/,$p' "$out/campus/scenario.yaml"
+if /usr/bin/python3 -c 'import rosbag' 2>/dev/null; then
+  step "the bag, read by Debian's python rosbag"
+  /usr/bin/python3 - "$out/campus/log.bag" <<'PY'
+import rosbag, sys
+info = rosbag.Bag(sys.argv[1]).get_type_and_topic_info().topics
+for topic in sorted(info):
+    print(f"  {topic:40s} {info[topic].msg_type:36s} {info[topic].message_count:6d}")
+PY
+fi
 step "livgo time 2017-01-01T00:00:00Z (the last leap second)"
 "$livgo" time 2017-01-01T00:00:00Z
-
-sample="$root/tests/data/gnss/sample_rinex2.obs"
-step "livgo gnss summary tests/data/gnss/sample_rinex2.obs (built-in sample)"
-"$livgo" gnss summary "$sample"
-shared="$root/../shared/data/gnss/septentrio_static"
-if [ -f "$shared/rover.obs" ]; then
-  step "livgo gnss summary ../shared/data/gnss/septentrio_static/rover.obs"
-  "$livgo" gnss summary "$shared/rover.obs" --nav "$shared/base.nav"
-fi

@@ -10,7 +10,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # One package per line, grouped by what needs it. Later modules add their packages here.
 packages=(
   # toolchain
-  build-essential cmake ccache pkg-config xz-utils
+  build-essential cmake ccache pkg-config xz-utils time bc
   # core
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   # GNSS (RTKLIB library + rnx2rtkp reference tools)

@@ -14,11 +14,11 @@
 // Eccentricities 0.001-0.01 (GLONASS 0.001-0.002), clocks af0 1e-5..1e-4 s, af1 < 2e-12,
 // TGD/BGD < 5 ns, URA 2 m. Consecutive Keplerian records of a satellite describe one continuous
 // orbit (mean anomaly, node, inclination and clock advanced by their rates), so switching record
-// changes the position by < 0.1 mm. GLONASS records are state vectors at toe (UTC hh:15 and hh:45,
-// as RINEX readers round toe to 15 min of UTC) integrated from one Keplerian start with the same J2
-// force model RTKLIB's geph2pos integrates, luni-solar acceleration 0. Every value is rounded
-// to what a RINEX 3 navigation file holds (rtk::rinex_nav_value), so the written gnss.nav
-// gives rnx2rtkp bit-identical ephemerides.
+// changes the position by < 0.2 mm (GLONASS < 2 mm: RTKLIB integrates with 60 s steps). GLONASS
+// records are state vectors at toe (UTC hh:15 and hh:45, as RINEX readers round toe to 15 min of
+// UTC) integrated from one Keplerian start with the same J2 force model RTKLIB's geph2pos
+// integrates, luni-solar acceleration 0. Every value is rounded to what a RINEX 3 navigation file
+// holds (rtk::rinex_nav_value), so the written gnss.nav gives rnx2rtkp bit-identical ephemerides.
 #include <string>
 #include <vector>
 

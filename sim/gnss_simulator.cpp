@@ -166,18 +166,23 @@ struct Geometry {
   rtk::AzEl look;
   double iono_l1_model_m = 0.0;
   double tropo_model_m = 0.0;
+  double light_time_s = 0.0;
 };
 
 // Reception at GPST teph + reception_offset_s (teph: the epoch's time tag, also RTKLIB's
 // ephemeris selection time), antenna at rx. The light time includes the modelled L1 group
-// delay and the NLOS extra path; four iterations converge to well below 1e-12 s.
+// delay and the NLOS extra path. From a cold guess (no light time known) three iterations, the
+// first without atmosphere, converge to < 1e-12 s; from a neighbouring solution (warm) two.
+// (Every RTKLIB call formats trace strings even with tracing off: calls are worth saving.)
 std::optional<Geometry> solve_geometry(const rtk::Navigation& nav,
                                        const rtk::KlobucharParameters& klobuchar, SatelliteId id,
                                        Time teph, Time model_time, double reception_offset_s,
-                                       const Eigen::Vector3d& rx, double extra_path_m) {
-  double tau = 0.075;
+                                       const Eigen::Vector3d& rx, double extra_path_m,
+                                       std::optional<double> warm_light_time_s = std::nullopt) {
+  double tau = warm_light_time_s.value_or(0.075);
+  const int iterations = warm_light_time_s ? 2 : 3;
   Geometry g;
-  for (int iteration = 0; iteration < 4; ++iteration) {
+  for (int iteration = 0; iteration < iterations; ++iteration) {
     const double offset = reception_offset_s - tau;
     g.transmit_time = teph.add_seconds(offset);
     // Time has ns resolution: carry the sub-ns rest with the velocity.
@@ -188,11 +193,14 @@ std::optional<Geometry> solve_geometry(const rtk::Navigation& nav,
     state->clock_bias_s += state->clock_drift_sps * rest;
     g.sat = *state;
     g.range_m = rtk::geometric_range_m(state->position_ecef, rx);
-    g.look = rtk::azimuth_elevation(rx, state->position_ecef);
-    g.iono_l1_model_m = rtk::klobuchar_delay_l1_m(klobuchar, model_time, rx, g.look);
-    g.tropo_model_m = rtk::saastamoinen_delay_m(model_time, rx, g.look);
+    if (warm_light_time_s || iteration > 0) {
+      g.look = rtk::azimuth_elevation(rx, state->position_ecef);
+      g.iono_l1_model_m = rtk::klobuchar_delay_l1_m(klobuchar, model_time, rx, g.look);
+      g.tropo_model_m = rtk::saastamoinen_delay_m(model_time, rx, g.look);
+    }
     tau = (g.range_m + g.iono_l1_model_m + g.tropo_model_m + extra_path_m) / kC;
   }
+  g.light_time_s = tau;
   return g;
 }
 
@@ -412,11 +420,14 @@ struct GnssSimulator::Impl {
             (options.nlos_extra_path_max_m - options.nlos_extra_path_min_m) * uniform(ch.rng);
       }
       ch.blocked = st.blocked;
-      st.nlos = st.blocked && ch.episode_nlos;
+      st.nlos = st.blocked && ch.episode_nlos && los.reflection_possible;
       st.received = st.above_mask && (!st.blocked || st.nlos);
       const double extra = st.nlos ? ch.episode_extra_m : 0.0;
       st.nlos_extra_path_m = extra;
-      if (extra > 0.0) geometry = solve_geometry(*nav, klobuchar, ch.sat, t, t, -dtr, rx, extra);
+      if (extra > 0.0) {
+        geometry =
+            solve_geometry(*nav, klobuchar, ch.sat, t, t, -dtr, rx, extra, geometry->light_time_s);
+      }
       if (!geometry) continue;
       const Geometry& g = *geometry;
 
@@ -450,7 +461,7 @@ struct GnssSimulator::Impl {
         const double offset = h - (dtr + drift * h);
         const Time model_time = t.add_seconds(h);
         around[side] = solve_geometry(*nav, klobuchar, ch.sat, t, model_time, offset,
-                                      antenna + velocity * offset, extra);
+                                      antenna + velocity * offset, extra, g.light_time_s);
         if (around[side])
           around_smooth[side] = smooth_terms(ch, *around[side], model_time, los.wall_distance_m);
       }

@@ -4,9 +4,9 @@
 // Navigation, with their ground truth. Per satellite and signal (f, wavelength lambda):
 //
 //   P   = rho + c (dtr - dts) + isb + b_sat(f) + I1 (f1/f)^2 + T + nlos + mp_P + e_P
-//   Phi = rho + c (dtr - dts) + isb            - I1 (f1/f)^2 + T + nlos + mp_L + e_L,  L =
-//   Phi/lambda + N D   = -(d Phi / dt) / lambda + e_D           (RINEX/RTKLIB sign: range rate =
-//   -lambda D)
+//   Phi = rho + c (dtr - dts) + isb            - I1 (f1/f)^2 + T + nlos + mp_L + e_L
+//   L   = Phi / lambda + N
+//   D   = -(d Phi / dt) / lambda + e_D      (RINEX/RTKLIB sign: range rate = -lambda D)
 //
 // rho: geometric range with the Sagnac term exactly as RTKLIB's geodist, from the satellite at
 // the transmission time (the light time iterated to convergence, including the modelled L1
@@ -46,6 +46,9 @@ namespace livgo::sim {
 // What the world's ray-caster reports for one antenna-to-satellite ray.
 struct LineOfSight {
   bool blocked = false;
+  // False where no reflected path can reach the antenna (under a roof, indoors): a blocked
+  // satellite is then lost, never NLOS.
+  bool reflection_possible = true;
   double wall_distance_m = std::numeric_limits<double>::infinity();  // nearest reflecting surface
 };
 using VisibilityFunction = std::function<LineOfSight(const Eigen::Vector3d& antenna_ecef,

@@ -1,5 +1,7 @@
 #include "sim/gnss_stage.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -85,6 +87,11 @@ GnssStage::EpochResult GnssStage::epoch(double t, const KinematicState& body) {
   const Eigen::Vector3d antenna_ecef = enu_.to_ecef(antenna_enu);
   const Eigen::Vector3d velocity_ecef = enu_.rotation_from_ecef().transpose() * antenna_velocity_enu;
   const double wall = nearest_wall_m(antenna_enu);
+  // Under a roof no reflection reaches the antenna: blocked satellites are lost, not NLOS.
+  const Hit roof = scene_.world.cast(antenna_enu, Eigen::Vector3d::UnitZ(), 0.05, 100.0);
+  const bool covered =
+      roof.valid() && std::find(scene_.foliage_materials.begin(), scene_.foliage_materials.end(),
+                                roof.material) == scene_.foliage_materials.end();
 
   std::vector<std::pair<Eigen::Vector3d, int>> crossings;  // per satellite asked about
   const VisibilityFunction visibility = [&](const Eigen::Vector3d&,
@@ -92,6 +99,7 @@ GnssStage::EpochResult GnssStage::epoch(double t, const KinematicState& body) {
     int n = 0;
     LineOfSight los = line_of_sight(antenna_enu, satellite_ecef, &n);
     los.wall_distance_m = wall;
+    los.reflection_possible = !covered;
     crossings.emplace_back(satellite_ecef, n);
     return los;
   };
@@ -119,6 +127,11 @@ GnssStage::EpochResult GnssStage::epoch(double t, const KinematicState& body) {
 }
 
 void GnssStage::write_rinex(const std::string& obs_path, const std::string& nav_path) const {
+  rtk::write_rinex_nav(nav_path, *navigation_);
+  if (epochs_.empty()) {  // a log that never saw the sky (RINEX needs at least one epoch)
+    spdlog::warn("no GNSS epoch had observations: {} not written", obs_path);
+    return;
+  }
   rtk::ObservationFile file;
   file.station.marker_name = "LIVGO_SIM";
   file.station.receiver_type = "LIVGO SIM (U-BLOX F9P LIKE)";
@@ -126,7 +139,6 @@ void GnssStage::write_rinex(const std::string& obs_path, const std::string& nav_
   file.station.approx_position_ecef = approx_position_ecef_;
   file.epochs = epochs_;
   rtk::write_rinex_obs(obs_path, file);
-  rtk::write_rinex_nav(nav_path, *navigation_);
 }
 
 }  // namespace livgo::sim

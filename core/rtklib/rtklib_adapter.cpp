@@ -205,7 +205,7 @@ Navigation read_rinex_nav(const std::vector<std::string>& paths) {
     }
   }
   std::lock_guard<std::mutex> guard(rtklib_mutex());
-  uniqnav(&nav);  // sorts, removes duplicates, updates GLONASS channel table
+  uniqnav(&nav);  // sorts and removes duplicates (GLONASS channels come from the records)
   return navigation;
 }
 

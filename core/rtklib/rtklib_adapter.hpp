@@ -64,7 +64,7 @@ struct StationInfo {
   std::string receiver_type;
   std::string antenna_type;
   Eigen::Vector3d approx_position_ecef = Eigen::Vector3d::Zero();  // header, m; zero if absent
-  Eigen::Vector3d antenna_delta = Eigen::Vector3d::Zero();
+  Eigen::Vector3d antenna_delta = Eigen::Vector3d::Zero();  // east, north, up (RTKLIB sta_t.del)
 };
 
 struct ObservationFile {

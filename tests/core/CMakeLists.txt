@@ -4,5 +4,5 @@ livgo_add_test(core_tests
   DEPS livgo_core)
 livgo_add_test(geodesy_tests SOURCES geodesy_test.cpp DEPS livgo_geodesy)
 livgo_add_test(rtklib_tests
-  SOURCES rtklib_adapter_test.cpp
+  SOURCES rtklib_adapter_test.cpp rtklib_models_test.cpp
   DEPS livgo_rtklib)

@@ -175,12 +175,21 @@ void expect_same(const rtk::GlonassEphemeris& a, const rtk::GlonassEphemeris& b)
   EXPECT_EQ(a.delta_tau_n, b.delta_tau_n) << id;
 }
 
-std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("livgo_rtklib_models_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
-}
+// A scratch folder per test, removed with everything in it.
+class TempDir {
+ public:
+  TempDir()
+      : dir_(std::filesystem::temp_directory_path() /
+             ("livgo_rtklib_models_" + std::to_string(::getpid()) + "_" +
+              ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    std::filesystem::create_directories(dir_);
+  }
+  ~TempDir() { std::filesystem::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+ private:
+  std::filesystem::path dir_;
+};
 
 // Receiver on the WGS84 ellipsoid, computed here, not by the code under test.
 Eigen::Vector3d ecef_of(double lat_deg, double lon_deg, double h) {
@@ -445,7 +454,8 @@ TEST(RinexWriter, ObservationRoundTrip) {
   const Fixture f;
   const rtk::Navigation nav = f.navigation();
   const rtk::ObservationFile written = sample_observations(nav);
-  const std::string path = temp_path("round_trip.obs");
+  const TempDir dir;
+  const std::string path = dir.path("round_trip.obs");
   rtk::write_rinex_obs(path, written);
   const rtk::ObservationFile read = rtk::read_rinex_obs(path, &nav);
 
@@ -485,13 +495,13 @@ TEST(RinexWriter, ObservationRoundTrip) {
       EXPECT_NEAR(it->cn0_dbhz, wo.cn0_dbhz, 1e-9) << id;
     }
   }
-  std::filesystem::remove(path);
 }
 
 TEST(RinexWriter, NavigationRoundTripIsExact) {
   const Fixture f;
   const rtk::Navigation nav = f.navigation();
-  const std::string path = temp_path("round_trip.nav");
+  const TempDir dir;
+  const std::string path = dir.path("round_trip.nav");
   rtk::write_rinex_nav(path, nav);
   const rtk::Navigation read = rtk::read_rinex_nav({path});
 
@@ -514,7 +524,6 @@ TEST(RinexWriter, NavigationRoundTripIsExact) {
     EXPECT_EQ(s1->position_ecef, s2->position_ecef) << sat.to_string();
     EXPECT_EQ(s1->clock_bias_s, s2->clock_bias_s) << sat.to_string();
   }
-  std::filesystem::remove(path);
 }
 
 TEST(RinexWriter, UnwritablePathNamesTheFile) {
@@ -534,10 +543,11 @@ TEST(RinexWriter, UnwritablePathNamesTheFile) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-livgo-dir/gnss.nav"), std::string::npos);
   }
-  EXPECT_THROW(rtk::write_rinex_obs(temp_path("empty.obs"), rtk::ObservationFile{}), InputError);
+  const TempDir dir;
+  EXPECT_THROW(rtk::write_rinex_obs(dir.path("empty.obs"), rtk::ObservationFile{}), InputError);
   rtk::ObservationFile unknown = sample_observations(nav);
   unknown.epochs[0].observations[0].code = {'9', 'Z'};
-  EXPECT_THROW(rtk::write_rinex_obs(temp_path("bad_code.obs"), unknown), InputError);
+  EXPECT_THROW(rtk::write_rinex_obs(dir.path("bad_code.obs"), unknown), InputError);
 }
 
 }  // namespace

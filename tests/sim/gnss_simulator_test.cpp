@@ -377,7 +377,7 @@ TEST(GnssSimulator, BlockedSatellitesAreLostOrNlos) {
       const GnssSimEpoch clear = open_sky.simulate(tag, nagoya(), Eigen::Vector3d::Zero());
       for (const auto& st : e.truth.satellites) {
         const bool has_obs = std::any_of(e.epoch.observations.begin(), e.epoch.observations.end(),
-                                         [&](const auto& o) { return o.sat == st.sat; });
+                                         [&](const auto& x) { return x.sat == st.sat; });
         EXPECT_EQ(has_obs, st.received);
         if (!st.blocked) continue;
         ++blocked;
@@ -451,7 +451,9 @@ TEST(GnssSimulator, MultipathNearWalls) {
       const auto e =
           simulator.simulate(s.start.add_seconds(t), nagoya(), Eigen::Vector3d::Zero(), near_wall);
       for (const auto& st : e.truth.satellites) {
-        if (st.above_mask) EXPECT_EQ(st.wall_distance_m, wall);
+        if (st.above_mask) {
+          EXPECT_EQ(st.wall_distance_m, wall);
+        }
         for (const auto& sig : st.signals) {
           largest_code = std::max(largest_code, std::fabs(sig.code_multipath_m));
           largest_phase = std::max(largest_phase, std::fabs(sig.phase_multipath_m));

@@ -69,6 +69,8 @@ struct StyleCase {
   std::string name;
   std::function<PathTrajectoryOptions()> options;
 };
+// Test names and ctest listings show the case name, not the struct's bytes.
+void PrintTo(const StyleCase& c, std::ostream* os) { *os << c.name; }
 
 std::vector<StyleCase> style_cases() {
   return {{"handheld", handheld_options},
