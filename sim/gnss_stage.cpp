@@ -106,6 +106,8 @@ GnssStage::EpochResult GnssStage::epoch(double t, const KinematicState& body) {
   GnssSimEpoch sim = simulator_->simulate(start_.add_seconds(t), antenna_ecef, velocity_ecef,
                                           visibility);
   EpochResult result;
+  result.receiver_clock_bias_s = sim.truth.receiver_clock_bias_s;
+  result.receiver_clock_drift_sps = sim.truth.receiver_clock_drift_sps;
   // Foliage: C/N0 drops per crossed crown (the receiver still tracks, with weaker signal).
   for (const auto& s : sim.truth.satellites) {
     if (!s.received) continue;

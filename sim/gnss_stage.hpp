@@ -27,6 +27,8 @@ class GnssStage {
     int nlos_satellites = 0;
     int multipath_satellites = 0;  // a reflecting surface within the multipath range
     int foliage_satellites = 0;
+    double receiver_clock_bias_s = 0.0;  // truth: signals received at GPST tag - bias
+    double receiver_clock_drift_sps = 0.0;
   };
 
   GnssStage(const GnssSimOptions& options, const ScenarioWorld& scene, const geo::EnuFrame& enu,

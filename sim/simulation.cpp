@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 
 #include "core/error.hpp"
 #include "core/geodesy/enu_frame.hpp"
@@ -131,6 +132,38 @@ void write_groundtruth_line(std::FILE* f, Time t, const KinematicState& s) {
                s.p.x(), s.p.y(), s.p.z(), q.x(), q.y(), q.z(), q.w());
 }
 
+double seconds(Time t) { return static_cast<double>(t.ns()) * 1e-9; }
+
+// A small CSV writer for the truth files: a header line, then rows of numbers.
+class CsvFile {
+ public:
+  CsvFile(const std::string& path, const char* header) : path_(path), f_(std::fopen(path.c_str(), "w")) {
+    if (!f_) throw Error(path + ": cannot write");
+    std::fprintf(f_, "%s\n", header);
+  }
+  ~CsvFile() {
+    if (f_) std::fclose(f_);
+  }
+  CsvFile(const CsvFile&) = delete;
+  CsvFile& operator=(const CsvFile&) = delete;
+  void row(std::initializer_list<double> values) {
+    bool first = true;
+    for (double v : values) {
+      std::fprintf(f_, first ? "%.15g" : ",%.15g", v);
+      first = false;
+    }
+    std::fputc('\n', f_);
+  }
+  void close() {
+    if (f_ && std::fclose(f_) != 0) throw Error(path_ + ": write failed");
+    f_ = nullptr;
+  }
+
+ private:
+  std::string path_;
+  std::FILE* f_;
+};
+
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
@@ -226,11 +259,20 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
   StagedFolder out(output_dir, replace_existing);
   const RigOptions rig = rig_for(o);
   rosmsg::BagWriter bag(out.file("log.bag"), rosmsg::BagCompression::lz4);
-  std::FILE* gt = std::fopen(out.file("groundtruth.tum").c_str(), "w");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> gt_file(
+      std::fopen(out.file("groundtruth.tum").c_str(), "w"), &std::fclose);
+  std::FILE* gt = gt_file.get();
   if (!gt) throw Error(out.file("groundtruth.tum") + ": cannot write");
   std::fprintf(gt, "# livgo enu origin: %.9f %.9f %.4f\n", sc.latitude_deg, sc.longitude_deg,
                sc.height_m);
   std::fprintf(gt, "# time (GPS seconds since 1980-01-06) x y z qx qy qz qw: IMU in ENU\n");
+  // Truth of the states the estimator carries besides the pose, for tests and evaluation.
+  CsvFile imu_truth(out.file("truth_imu_bias.csv"),
+                    "t_gpst_s,gyro_bias_x,gyro_bias_y,gyro_bias_z,accel_bias_x,accel_bias_y,"
+                    "accel_bias_z");
+  CsvFile camera_truth(out.file("truth_camera.csv"), "t_gpst_s,exposure_ms,illumination");
+  CsvFile clock_truth(out.file("truth_gnss_clock.csv"),
+                      "t_gpst_s,receiver_clock_bias_s,receiver_clock_drift_sps,satellites,nlos");
 
   ImuSimulator imu(o.imu, seed * 7919 + 1, clocks.start_gpst);
   LidarSimulator lidar(o.lidar, seed * 7919 + 2);
@@ -274,6 +316,7 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
                                         clocks.gpst(next_frame), scene.world, &truth);
       bag.write_compressed_image(rig.topics.camera, encode_jpeg(image, sc.jpeg_quality),
                                  clocks.bag_unix_ns(next_frame));
+      camera_truth.row({seconds(clocks.gpst(next_frame)), truth.exposure_ms, truth.illumination});
       ++summary.images;
       next_frame += camera.period();
     }
@@ -288,6 +331,9 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
                             lla.height_m, clocks.bag_unix_ns(next_gnss) + 30'000'000);
         ++summary.gnss_epochs;
       }
+      clock_truth.row({seconds(clocks.gpst(next_gnss)), epoch.receiver_clock_bias_s,
+                       epoch.receiver_clock_drift_sps, double(epoch.tracked_satellites),
+                       double(epoch.nlos_satellites)});
       timeline.sample("gnss_outage", next_gnss, epoch.tracked_satellites < 4);
       timeline.sample("gnss_nlos", next_gnss, epoch.nlos_satellites > 0);
       timeline.sample("gnss_multipath", next_gnss, epoch.multipath_satellites > 0);
@@ -296,6 +342,11 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
     if (sc.imu) {
       const ImuTruthSample sample = imu.measure(state);
       if (k == 0) first_imu = sample;
+      if (k % 20 == 0) {  // 10 Hz is plenty for random walks
+        imu_truth.row({seconds(clocks.gpst(t)), sample.gyro_bias.x(), sample.gyro_bias.y(),
+                       sample.gyro_bias.z(), sample.accel_bias.x(), sample.accel_bias.y(),
+                       sample.accel_bias.z()});
+      }
       bag.write_imu(rig.topics.imu, sample.sample, clocks.bag_unix_ns(t));
       ++summary.imu_samples;
     }
@@ -324,7 +375,11 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
       progress.report(t / sc.duration_s);
     }
   }
-  std::fclose(gt);
+  if (std::fclose(gt_file.release()) != 0)
+    throw Error(out.file("groundtruth.tum") + ": write failed");
+  imu_truth.close();
+  camera_truth.close();
+  clock_truth.close();
   bag.close();
 
   progress.begin_stage("writing RINEX and descriptions", 0.95, 1.0);
