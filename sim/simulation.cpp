@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <random>
 
 #include "core/error.hpp"
 #include "core/geodesy/enu_frame.hpp"
@@ -133,6 +134,31 @@ void write_groundtruth_line(std::FILE* f, Time t, const KinematicState& s) {
 }
 
 double seconds(Time t) { return static_cast<double>(t.ns()) * 1e-9; }
+
+// Error of a standalone receiver fix: first-order Gauss-Markov, 1.5 m horizontal and 3 m
+// vertical (1 sigma), 30 s correlation time.
+class FixNoise {
+ public:
+  explicit FixNoise(std::uint64_t seed) : rng_(seed) {}
+  Eigen::Vector3d step(double dt) {
+    const Eigen::Vector3d sigma(1.5, 1.5, 3.0);
+    if (first_) {  // start in the stationary distribution
+      for (int k = 0; k < 3; ++k) error_[k] = sigma[k] * normal_(rng_);
+      first_ = false;
+      return error_;
+    }
+    const double phi = std::exp(-dt / 30.0);
+    for (int k = 0; k < 3; ++k)
+      error_[k] = phi * error_[k] + sigma[k] * std::sqrt(1.0 - phi * phi) * normal_(rng_);
+    return error_;
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  Eigen::Vector3d error_ = Eigen::Vector3d::Zero();
+  bool first_ = true;
+};
 
 // A small CSV writer for the truth files: a header line, then rows of numbers.
 class CsvFile {
@@ -281,6 +307,7 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
                  seed * 7919 + 4);
   if (sc.gnss) gnss.write_navigation_messages(bag, rig.topics, clocks.bag_unix_ns(0.0));
 
+  FixNoise fix_noise(seed * 7919 + 5);
   TimelineBuilder timeline;
   SimulationSummary summary;
   summary.output_dir = output_dir;
@@ -326,9 +353,15 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
       if (epoch.written) {
         bag.write_gnss_meas(rig.topics.gnss_meas, epoch.epoch,
                             clocks.bag_unix_ns(next_gnss) + 30'000'000 /* 30 ms latency */);
-        const geo::Geodetic lla = enu.to_geodetic(g.p + g.R * o.extrinsics.lever_arm);
-        bag.write_navsatfix(rig.topics.gnss_fix, lla.latitude_deg, lla.longitude_deg,
-                            lla.height_m, clocks.bag_unix_ns(next_gnss) + 30'000'000);
+        // The receiver's own fix, as ublox_driver publishes it: metre-level and correlated
+        // (never the truth, which the estimator must not see), absent without 4 satellites.
+        if (epoch.tracked_satellites >= 4) {
+          const Eigen::Vector3d fix_error = fix_noise.step(1.0 / o.gnss.rate_hz);
+          const geo::Geodetic lla =
+              enu.to_geodetic(g.p + g.R * o.extrinsics.lever_arm + fix_error);
+          bag.write_navsatfix(rig.topics.gnss_fix, lla.latitude_deg, lla.longitude_deg,
+                              lla.height_m, clocks.bag_unix_ns(next_gnss) + 30'000'000);
+        }
         ++summary.gnss_epochs;
       }
       clock_truth.row({seconds(clocks.gpst(next_gnss)), epoch.receiver_clock_bias_s,
