@@ -16,4 +16,7 @@ void register_gnss_summary_command(CLI::App& app);
 // sim
 void register_simulate_command(CLI::App& app);
 
+// eval
+void register_eval_command(CLI::App& app);
+
 }  // namespace livgo::cli

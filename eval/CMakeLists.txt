@@ -1,0 +1,6 @@
+# Trajectory evaluation (`livgo eval`): TUM I/O, association, Umeyama alignment, ATE/RPE.
+find_package(nlohmann_json 3 REQUIRED)
+livgo_add_library(livgo_eval
+  SOURCES tum_io.cpp association.cpp alignment.cpp metrics.cpp report.cpp
+  DEPS livgo_core livgo_geodesy)
+target_link_libraries(livgo_eval PUBLIC nlohmann_json::nlohmann_json)
