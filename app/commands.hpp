@@ -13,6 +13,9 @@ void register_time_command(CLI::App& app);
 // core/rtklib: `livgo gnss summary` (the `gnss` group grows with the GNSS engine)
 void register_gnss_summary_command(CLI::App& app);
 
+// ingest
+void register_inspect_command(CLI::App& app);
+
 // sim
 void register_simulate_command(CLI::App& app);
 

@@ -19,3 +19,4 @@ endfunction()
 
 livgo_add_fuzz_target(fuzz_config config_fuzz.cpp CORPUS config DEPS livgo_core)
 livgo_add_fuzz_target(fuzz_rinex rinex_fuzz.cpp CORPUS rinex DEPS livgo_rtklib)
+include(${CMAKE_CURRENT_SOURCE_DIR}/ingest_fuzz_targets.cmake)

@@ -34,4 +34,27 @@ echo "== livgo simulate --scenario campus --duration 60 (all sensors)"
 time_process simulate_campus_60s "$livgo" --log-level warn simulate --scenario campus \
   --duration 60 --force -o "$out/simulate_campus_60s"
 rm -rf "$out/simulate_campus_60s"
+
+# One file with everything, kept in the repository's bench/ folder for the README's table.
+/usr/bin/python3 - "$out" "$(dirname "$0")/../bench/results.json" "$machine" <<'PY'
+import json, os, sys, datetime
+out, target, machine = sys.argv[1], sys.argv[2], sys.argv[3]
+results = {"machine": machine, "date": datetime.datetime.utcnow().strftime("%Y-%m-%dT%H:%M:%SZ"),
+           "micro": [], "process": []}
+for name in sorted(os.listdir(out)):
+    if not name.endswith(".json"):
+        continue
+    with open(os.path.join(out, name)) as f:
+        data = json.load(f)
+    if "benchmarks" in data:
+        for b in data["benchmarks"]:
+            results["micro"].append({"name": b["name"], "real_time": b["real_time"],
+                                     "cpu_time": b["cpu_time"], "unit": b["time_unit"]})
+    else:
+        results["process"].append(data)
+with open(target, "w") as f:
+    json.dump(results, f, indent=2)
+    f.write("\n")
+print("wrote", os.path.normpath(target))
+PY
 echo "results in $out"

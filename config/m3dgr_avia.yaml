@@ -1,0 +1,50 @@
+# M3DGR (SJTU-ViSYS/M3DGR, the FAST-LIVGO paper's benchmark), Livox Avia as the LiDAR-inertial
+# pair: ROS1 bags with livox_ros_driver/CustomMsg, the Avia's built-in IMU, the RealSense color
+# camera (JPEG, compressed) and a u-blox F9P through ublox_driver (gnss_comm messages).
+# Extrinsics and intrinsics as M3DGR's own baseline configurations give them:
+#   imu_T_lidar   baseline_systems/Fast_LIO2_M3DGR/.../config/avia.yaml (extrinsic_T/R)
+#   imu_T_camera  baseline_systems/Coco_LIC_M3DGR/.../config/m3dgr/avia_camera.yaml (camera to
+#                 IMU), with the intrinsics of the same file (no distortion given)
+#   blind_m       4 m, as M3DGR's FAST-LIO configuration uses for the Avia (the operator)
+# The GNSS lever arm is left to the alignment (M3DGR publishes no antenna offset).
+rig:
+  topics:
+    imu: /livox/avia/imu
+    lidar: /livox/avia/lidar
+    lidar_type: livox
+    camera: /camera/color/image_raw/compressed
+    gnss_meas: /ublox_driver/range_meas
+    gnss_ephem: /ublox_driver/ephem
+    gnss_glo_ephem: /ublox_driver/glo_ephem
+    gnss_iono: /ublox_driver/iono_params
+    gnss_fix: /ublox_driver/receiver_lla
+  time:
+    bag_to_gps_s: 18
+  imu:
+    gyro_noise: 0.00024
+    accel_noise: 0.002
+    gyro_bias_walk: 1e-05
+    accel_bias_walk: 0.0002
+    accel_unit: auto
+  lidar:
+    imu_T_lidar:
+      - [1, 0, 0, 0.04165]
+      - [0, 1, 0, 0.02326]
+      - [0, 0, 1, -0.0284]
+      - [0, 0, 0, 1]
+    blind_m: 4
+  camera:
+    imu_T_camera:
+      - [0.0210767, -0.0038717, 0.9997703, -0.16154852509498596]
+      - [-0.9993969, 0.0275209, 0.0211754, 0.0119510218501091]
+      - [-0.0275965, -0.9996137, -0.0032894, 0.09044823050498962]
+      - [0, 0, 0, 1]
+    width: 640
+    height: 480
+    fx: 607.79772949218
+    fy: 607.83526613281
+    cx: 328.79772949218
+    cy: 245.53321838378
+    distortion: [0, 0, 0, 0]
+  gnss:
+    lever_arm_guess: [0, 0, 0]

@@ -1,0 +1,49 @@
+# M3DGR (SJTU-ViSYS/M3DGR), Livox Mid-360 as the LiDAR-inertial pair (its built-in IMU), with
+# the same RealSense camera and u-blox F9P as m3dgr_avia.yaml. The reader takes whichever Livox
+# CustomMsg (livox_ros_driver or livox_ros_driver2) the bag holds on the LiDAR topic.
+#   imu_T_lidar   baseline_systems/Fast_LIO2_M3DGR/.../config/mid360.yaml (extrinsic_T/R)
+#   blind_m       0.5 m, as that configuration
+# M3DGR's baselines give the camera extrinsic only against the Avia IMU: imu_T_camera here is
+# identity and must be calibrated (or chained through the Avia) before the camera is fused.
+# Camera intrinsics as in m3dgr_avia.yaml.
+rig:
+  topics:
+    imu: /livox/mid360/imu
+    lidar: /livox/mid360/lidar
+    lidar_type: livox
+    camera: /camera/color/image_raw/compressed
+    gnss_meas: /ublox_driver/range_meas
+    gnss_ephem: /ublox_driver/ephem
+    gnss_glo_ephem: /ublox_driver/glo_ephem
+    gnss_iono: /ublox_driver/iono_params
+    gnss_fix: /ublox_driver/receiver_lla
+  time:
+    bag_to_gps_s: 18
+  imu:
+    gyro_noise: 0.00024
+    accel_noise: 0.002
+    gyro_bias_walk: 1e-05
+    accel_bias_walk: 0.0002
+    accel_unit: auto
+  lidar:
+    imu_T_lidar:
+      - [1, 0, 0, -0.011]
+      - [0, 1, 0, -0.02329]
+      - [0, 0, 1, 0.04412]
+      - [0, 0, 0, 1]
+    blind_m: 0.5
+  camera:
+    imu_T_camera:
+      - [1, 0, 0, 0]
+      - [0, 1, 0, 0]
+      - [0, 0, 1, 0]
+      - [0, 0, 0, 1]
+    width: 640
+    height: 480
+    fx: 607.79772949218
+    fy: 607.83526613281
+    cx: 328.79772949218
+    cy: 245.53321838378
+    distortion: [0, 0, 0, 0]
+  gnss:
+    lever_arm_guess: [0, 0, 0]

@@ -1,0 +1,335 @@
+#include "ingest/rosbag_source.hpp"
+
+#include <rosbag/bag.h>
+#include <rosbag/exceptions.h>
+#include <rosbag/query.h>
+#include <rosbag/view.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "core/error.hpp"
+#include "ingest/ros_conversions.hpp"
+
+namespace livgo::ingest {
+
+namespace {
+
+enum class Role { imu, lidar, camera, gnss_meas, gnss_ephem, gnss_glo_ephem, gnss_iono, gnss_fix };
+
+const std::map<Role, std::set<std::string>>& accepted_types() {
+  static const std::map<Role, std::set<std::string>> types = {
+      {Role::imu, {"sensor_msgs/Imu"}},
+      {Role::lidar,
+       {"livox_ros_driver/CustomMsg", "livox_ros_driver2/CustomMsg", "sensor_msgs/PointCloud2"}},
+      {Role::camera, {"sensor_msgs/CompressedImage", "sensor_msgs/Image"}},
+      {Role::gnss_meas, {"gnss_comm/GnssMeasMsg"}},
+      {Role::gnss_ephem, {"gnss_comm/GnssEphemMsg"}},
+      {Role::gnss_glo_ephem, {"gnss_comm/GnssGloEphemMsg"}},
+      {Role::gnss_iono, {"gnss_comm/StampedFloat64Array"}},
+      {Role::gnss_fix, {"sensor_msgs/NavSatFix"}},
+  };
+  return types;
+}
+
+std::vector<std::pair<std::string, Role>> configured_topics(const RigTopics& t) {
+  std::vector<std::pair<std::string, Role>> out = {
+      {t.imu, Role::imu},
+      {t.lidar, Role::lidar},
+      {t.camera, Role::camera},
+      {t.gnss_meas, Role::gnss_meas},
+      {t.gnss_ephem, Role::gnss_ephem},
+      {t.gnss_glo_ephem, Role::gnss_glo_ephem},
+      {t.gnss_iono, Role::gnss_iono},
+      {t.gnss_fix, Role::gnss_fix},
+  };
+  std::vector<std::pair<std::string, Role>> used;
+  for (const auto& entry : out) {
+    if (!entry.first.empty()) used.push_back(entry);
+  }
+  return used;
+}
+
+}  // namespace
+
+RosbagSourceOptions RosbagSourceOptions::from_rig(const RigOptions& rig) {
+  RosbagSourceOptions o;
+  o.topics = rig.topics;
+  o.time = rig.time;
+  o.accel_unit = rig.imu.accel_unit;
+  return o;
+}
+
+void RosbagSourceOptions::bind(ConfigSection& s) {
+  s.field("accel_detect_samples", accel_detect_samples,
+          "IMU samples at the start whose mean decides m/s^2 or g (imu.accel_unit: automatic)");
+}
+
+struct RosbagSource::Impl {
+  std::string path;
+  RosbagSourceOptions options;
+  rosbag::Bag bag;
+  std::unique_ptr<rosbag::View> view;
+  rosbag::View::iterator it;
+  bool done = false;
+  double accel_scale_value = 1.0;
+  AccelUnit unit = AccelUnit::mps2;
+  std::size_t corrupt_messages = 0;
+  SourceSummary summary;
+
+  void check_topics(std::vector<std::string>& readable);
+  void detect_unit();
+  std::optional<SensorMessage> convert(const rosbag::MessageInstance& m);
+  void fail(const std::string& what) {
+    summary.errors.push_back(what);
+    spdlog::warn("{}", what);
+    done = true;
+  }
+};
+
+void RosbagSource::Impl::check_topics(std::vector<std::string>& readable) {
+  rosbag::View all(bag);
+  std::map<std::string, std::string> type_of;
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) type_of[c->topic] = c->datatype;
+  for (const auto& [topic, role] : configured_topics(options.topics)) {
+    const auto found = type_of.find(topic);
+    if (found == type_of.end()) continue;
+    if (accepted_types().at(role).count(found->second)) {
+      readable.push_back(topic);
+      summary.topic(topic).type = found->second;
+      continue;
+    }
+    // Unreadable but not fatal: count its messages from the index without reading them.
+    rosbag::View on_topic(bag, rosbag::TopicQuery(topic));
+    TopicSummary& ts = summary.topic(topic);
+    ts.type = found->second;
+    ts.read = on_topic.size();
+    ts.dropped["unsupported message type " + found->second] = on_topic.size();
+    const std::string what = path + ": topic " + topic + " has type " + found->second +
+                             ", which livgo cannot read there; its " +
+                             std::to_string(on_topic.size()) + " messages are skipped";
+    summary.errors.push_back(what);
+    spdlog::warn("{}", what);
+  }
+}
+
+void RosbagSource::Impl::detect_unit() {
+  if (options.accel_unit != AccelUnit::automatic) {
+    unit = options.accel_unit;
+    accel_scale_value = accel_scale(unit);
+    return;
+  }
+  unit = AccelUnit::mps2;
+  std::vector<Eigen::Vector3d> samples;
+  try {
+    rosbag::View imu_view(bag, rosbag::TopicQuery(options.topics.imu));
+    for (const rosbag::MessageInstance& m : imu_view) {
+      if (static_cast<int>(samples.size()) >= options.accel_detect_samples) break;
+      const auto msg = m.instantiate<sensor_msgs::Imu>();
+      if (!msg) break;
+      const auto& a = msg->linear_acceleration;
+      samples.emplace_back(a.x, a.y, a.z);
+    }
+  } catch (const std::exception&) {
+    // The main pass meets the same problem and records it.
+  }
+  if (samples.empty()) return;
+  const auto detected = detect_accel_unit(samples);
+  if (detected) {
+    unit = *detected;
+  } else {
+    const std::string what = path + ": cannot tell the accelerometer unit of " +
+                             options.topics.imu + " from its first samples (moving start?); " +
+                             "assuming m/s^2 (set rig.imu.accel_unit)";
+    summary.errors.push_back(what);
+    spdlog::warn("{}", what);
+  }
+  accel_scale_value = accel_scale(unit);
+}
+
+namespace {
+
+constexpr const char* kCorrupt = "corrupt bag data (does not deserialize)";
+
+template <class Message>
+boost::shared_ptr<Message> instantiate(const rosbag::MessageInstance& m, ConversionNotes& notes,
+                                       std::string& detail) {
+  boost::shared_ptr<Message> msg;
+  try {
+    msg = m.instantiate<Message>();
+  } catch (const std::bad_alloc&) {
+    notes.rejected = kCorrupt;
+    detail = "length fields too large";
+    return nullptr;
+  } catch (const std::exception& e) {
+    notes.rejected = kCorrupt;
+    detail = e.what();
+    return nullptr;
+  }
+  if (!msg && notes.rejected.empty()) notes.rejected = "md5sum differs from the known type";
+  return msg;
+}
+
+template <class T>
+std::optional<SensorData> wrap(std::optional<T> value) {
+  if (!value) return std::nullopt;
+  return SensorData(std::move(*value));
+}
+
+}  // namespace
+
+std::optional<SensorMessage> RosbagSource::Impl::convert(const rosbag::MessageInstance& m) {
+  const std::string& type = m.getDataType();
+  const std::string& topic = m.getTopic();
+  const double offset = options.time.bag_to_gps_s;
+  ConversionNotes notes;
+  std::string detail;
+  std::optional<SensorData> data;
+  Time t;
+  if (type == "sensor_msgs/Imu") {
+    if (auto msg = instantiate<sensor_msgs::Imu>(m, notes, detail))
+      data = wrap(imu_from_ros(*msg, offset, accel_scale_value, notes));
+  } else if (type == "livox_ros_driver/CustomMsg") {
+    if (auto msg = instantiate<livox_ros_driver::CustomMsg>(m, notes, detail))
+      data = wrap(lidar_from_livox(*msg, offset, notes));
+  } else if (type == "livox_ros_driver2/CustomMsg") {
+    if (auto msg = instantiate<livox_ros_driver2::CustomMsg>(m, notes, detail))
+      data = wrap(lidar_from_livox(*msg, offset, notes));
+  } else if (type == "sensor_msgs/PointCloud2") {
+    if (auto msg = instantiate<sensor_msgs::PointCloud2>(m, notes, detail))
+      data = wrap(lidar_from_pointcloud2(*msg, offset, notes));
+  } else if (type == "sensor_msgs/CompressedImage") {
+    if (auto msg = instantiate<sensor_msgs::CompressedImage>(m, notes, detail))
+      data = wrap(image_from_compressed(*msg, offset, notes));
+  } else if (type == "sensor_msgs/Image") {
+    if (auto msg = instantiate<sensor_msgs::Image>(m, notes, detail))
+      data = wrap(image_from_ros(*msg, offset, notes));
+  } else if (type == "gnss_comm/GnssMeasMsg") {
+    if (auto msg = instantiate<gnss_comm::GnssMeasMsg>(m, notes, detail))
+      data = wrap(epoch_from_gnss_comm(*msg, notes));
+  } else if (type == "gnss_comm/GnssEphemMsg") {
+    if (auto msg = instantiate<gnss_comm::GnssEphemMsg>(m, notes, detail))
+      data = wrap(ephemeris_from_gnss_comm(*msg, notes));
+  } else if (type == "gnss_comm/GnssGloEphemMsg") {
+    if (auto msg = instantiate<gnss_comm::GnssGloEphemMsg>(m, notes, detail))
+      data = wrap(glonass_ephemeris_from_gnss_comm(*msg, notes));
+  } else if (type == "gnss_comm/StampedFloat64Array") {
+    if (auto msg = instantiate<gnss_comm::StampedFloat64Array>(m, notes, detail))
+      data = wrap(iono_from_gnss_comm(*msg, offset, notes));
+  } else if (type == "sensor_msgs/NavSatFix") {
+    if (auto msg = instantiate<sensor_msgs::NavSatFix>(m, notes, detail))
+      data = wrap(fix_from_ros(*msg, offset, notes));
+  } else {
+    notes.rejected = "unsupported message type " + type;
+  }
+  TopicSummary& ts = summary.topic(topic);
+  ++ts.read;
+  for (const auto& [reason, n] : notes.removed) ts.removed[reason] += n;
+  if (!data) {
+    ++ts.dropped[notes.rejected.empty() ? "unusable" : notes.rejected];
+    if (notes.rejected == kCorrupt && ++corrupt_messages == 1) {
+      // Once per bag: the counts say how many more.
+      const std::string what = path + ": corrupt data in " + topic + " at bag time " +
+                               std::to_string(m.getTime().toSec()) + " s (" + detail +
+                               "); such messages are dropped and counted";
+      summary.errors.push_back(what);
+      spdlog::warn("{}", what);
+    }
+    return std::nullopt;
+  }
+  // The stream key: the data's own time; for ephemerides the time they were received.
+  switch (data->index()) {
+    case 0:
+      t = std::get<ImuSample>(*data).t;
+      break;
+    case 1:
+      t = std::get<LidarScan>(*data).start;
+      break;
+    case 2:
+      t = std::get<Image>(*data).t;
+      break;
+    case 3:
+      t = std::get<GnssEpoch>(*data).t;
+      break;
+    case 6:
+      t = std::get<IonoParameters>(*data).t;
+      break;
+    case 7:
+      t = std::get<NavSatFix>(*data).t;
+      break;
+    default:
+      t = gps_from_bag_stamp(m.getTime(), offset);
+      break;
+  }
+  ++ts.delivered;
+  return SensorMessage{t, topic, 0, std::move(*data)};
+}
+
+RosbagSource::RosbagSource(const std::string& path, const RosbagSourceOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->options = options;
+  impl_->summary.path = path;
+  impl_->summary.format = "rosbag1";
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "no such file");
+  try {
+    impl_->bag.open(path, rosbag::bagmode::Read);
+  } catch (const rosbag::BagUnindexedException&) {
+    throw InputError(path,
+                     "ROS bag has no index (the recording was cut short?); "
+                     "`rosbag reindex` can recover it");
+  } catch (const rosbag::BagException& e) {
+    throw InputError(path, std::string("not a readable ROS1 bag: ") + e.what() +
+                               " (a bag cut short has no index: `rosbag reindex` recovers it)");
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("not a readable ROS1 bag: ") + e.what());
+  }
+  std::vector<std::string> readable;
+  try {
+    impl_->check_topics(readable);
+    impl_->detect_unit();
+    if (readable.empty()) {
+      impl_->done = true;
+      return;
+    }
+    impl_->view = std::make_unique<rosbag::View>(impl_->bag, rosbag::TopicQuery(readable));
+    impl_->it = impl_->view->begin();
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("cannot read the ROS bag index: ") + e.what());
+  }
+}
+
+RosbagSource::~RosbagSource() = default;
+
+std::optional<SensorMessage> RosbagSource::next() {
+  Impl& s = *impl_;
+  while (!s.done) {
+    std::optional<SensorMessage> out;
+    try {
+      if (s.it == s.view->end()) {
+        s.done = true;
+        break;
+      }
+      out = s.convert(*s.it);
+      ++s.it;
+    } catch (const std::exception& e) {
+      // Usually a corrupt chunk: rosbag cannot resynchronise inside a chunk, so the rest of
+      // the bag is given up (what was read stays valid).
+      s.fail(s.path + ": corrupt ROS bag data after " + std::to_string(s.summary.total_read()) +
+             " messages, the rest of the bag is skipped: " + e.what());
+      break;
+    }
+    if (out) return out;
+  }
+  return std::nullopt;
+}
+
+const SourceSummary& RosbagSource::summary() const { return impl_->summary; }
+
+AccelUnit RosbagSource::accel_unit() const { return impl_->unit; }
+
+}  // namespace livgo::ingest
