@@ -21,5 +21,6 @@ void register_simulate_command(CLI::App& app);
 
 // eval
 void register_eval_command(CLI::App& app);
+void register_eval_suite_command(CLI::App& app);  // after register_eval_command
 
 }  // namespace livgo::cli

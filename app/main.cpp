@@ -21,18 +21,18 @@ constexpr const char* kUsage = "usage: livgo [--log-level LEVEL] <command> [opti
 
 int usage_error(CLI::App& app, const CLI::ParseError& e) {
   std::cerr << "livgo: " << e.what() << "\n";
-  const CLI::App* failing = &app;
   // Point at the subcommand the user was typing, so the usage line is the relevant one.
-  for (const CLI::App* sub = &app; sub;) {
+  std::string path;
+  for (const CLI::App* sub = &app;;) {
     const auto chosen = sub->get_subcommands();
     if (chosen.empty()) break;
-    failing = sub = chosen.front();
+    sub = chosen.front();
+    path += " " + sub->get_name();
   }
-  if (failing == &app) {
+  if (path.empty()) {
     std::cerr << kUsage << "\n";
   } else {
-    std::cerr << "usage: livgo " << failing->get_name() << " [options]"
-              << "   (see: livgo " << failing->get_name() << " --help)\n";
+    std::cerr << "usage: livgo" << path << " [options]   (see: livgo" << path << " --help)\n";
   }
   return 2;
 }
@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   livgo::cli::register_inspect_command(app);
   livgo::cli::register_simulate_command(app);
   livgo::cli::register_eval_command(app);
+  livgo::cli::register_eval_suite_command(app);
 
   try {
     app.parse(argc, argv);

@@ -2,7 +2,8 @@
 # (included as SYSTEM) is not held to the project's warning level.
 add_library(livgo_warnings INTERFACE)
 target_compile_options(livgo_warnings INTERFACE
-  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor>)
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wnon-virtual-dtor>
+  $<$<CXX_COMPILER_ID:GNU>:-Wshadow=local>)
 
 if(LIVGO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer

@@ -4,3 +4,6 @@ livgo_add_library(livgo_eval
   SOURCES tum_io.cpp association.cpp alignment.cpp metrics.cpp report.cpp
   DEPS livgo_core livgo_geodesy)
 target_link_libraries(livgo_eval PUBLIC nlohmann_json::nlohmann_json)
+
+# The scenario suite runs the simulator: its own target so livgo_eval stays free of sim/.
+livgo_add_library(livgo_eval_suite SOURCES suite.cpp DEPS livgo_eval livgo_sim livgo_geodesy)

@@ -13,6 +13,7 @@ echo "machine: $machine"
 
 for b in "$build"/bench/livgo_bench_*; do
   [ -x "$b" ] || continue
+  case "$b" in *ingest_stream) continue ;; esac  # a whole-process benchmark, below
   name=$(basename "$b")
   echo "== $name"
   "$b" --benchmark_out="$out/$name.json" --benchmark_out_format=json
@@ -34,6 +35,26 @@ echo "== livgo simulate --scenario campus --duration 60 (all sensors)"
 time_process simulate_campus_60s "$livgo" --log-level warn simulate --scenario campus \
   --duration 60 --force -o "$out/simulate_campus_60s"
 rm -rf "$out/simulate_campus_60s"
+
+# Streaming a 1 GB bag (LiDAR + IMU + JPEG images + GNSS): a 230 s campus walk, made once and
+# kept in the build folder.
+bag_dir="$build/bench-data/campus_230s"
+if [ ! -f "$bag_dir/log.bag" ]; then
+  echo "== making a ~1 GB bag: livgo simulate --scenario campus --duration 230"
+  "$livgo" --log-level warn simulate --scenario campus --duration 230 --force -o "$bag_dir"
+fi
+echo "== ingest: stream and decode $(du -h "$bag_dir/log.bag" | cut -f1) bag"
+/usr/bin/time -f '%M' -o "$out/ingest_stream.rss" "$build/bench/livgo_bench_ingest_stream" \
+  "$bag_dir/log.bag" > "$out/ingest_stream.line"
+/usr/bin/python3 - "$out" "$machine" <<'PY'
+import json, sys
+out, machine = sys.argv[1], sys.argv[2]
+data = json.loads(open(f"{out}/ingest_stream.line").read())
+data["peak_rss_mb"] = round(int(open(f"{out}/ingest_stream.rss").read().split()[-1]) / 1024, 1)
+data["machine"] = machine
+json.dump(data, open(f"{out}/ingest_stream.json", "w"))
+print(json.dumps(data))
+PY
 
 # One file with everything, kept in the repository's bench/ folder for the README's table.
 /usr/bin/python3 - "$out" "$(dirname "$0")/../bench/results.json" "$machine" <<'PY'

@@ -224,11 +224,11 @@ void write_rinex_obs(const std::string& path, const ObservationFile& file) {
     std::vector<std::array<char, 2>> ordered;
     for (const auto& [code, present] : codes) ordered.push_back(code);
     // Band order as RTKLIB indexes frequencies (L1 before L2 ...), then code letter.
-    std::stable_sort(ordered.begin(), ordered.end(), [&](const auto& a, const auto& b) {
+    const int sys = rtklib_system(system);  // lambdas cannot capture bindings before C++20
+    std::stable_sort(ordered.begin(), ordered.end(), [sys](const auto& a, const auto& b) {
       const std::string ta(a.begin(), a.end()), tb(b.begin(), b.end());
       std::lock_guard<std::mutex> guard(rtklib_mutex());
-      return code2idx(rtklib_system(system), obs2code(ta.c_str())) <
-             code2idx(rtklib_system(system), obs2code(tb.c_str()));
+      return code2idx(sys, obs2code(ta.c_str())) < code2idx(sys, obs2code(tb.c_str()));
     });
     for (const auto& code : ordered) {
       const TypesPresent& present = codes.at(code);

@@ -64,14 +64,14 @@ void register_eval_command(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
   auto* cmd = app.add_subcommand(
       "eval", "Compare an estimated trajectory with ground truth (ATE, RPE, coverage, ENU error)");
-  cmd->add_option("--gt", args->ground_truth, "ground truth, TUM (t x y z qx qy qz qw)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--est", args->estimate,
-                  "estimate, TUM; moved into the ground truth's ENU "
-                  "frame when the origins differ")
-      ->required()
-      ->check(CLI::ExistingFile);
+  // --gt/--est are required unless a subcommand (`livgo eval suite`) is given: checked in the
+  // callback, since CLI11 would otherwise demand them of `livgo eval suite` too.
+  auto* gt = cmd->add_option("--gt", args->ground_truth, "ground truth, TUM (t x y z qx qy qz qw)")
+                 ->check(CLI::ExistingFile);
+  auto* est = cmd->add_option("--est", args->estimate,
+                              "estimate, TUM; moved into the ground truth's ENU "
+                              "frame when the origins differ")
+                  ->check(CLI::ExistingFile);
   cmd->add_option("--align", args->align, "alignment before ATE/RPE: se3, sim3 or none")
       ->check(CLI::IsMember({"se3", "sim3", "none"}))
       ->capture_default_str();
@@ -80,7 +80,13 @@ void register_eval_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--json", args->json_path, "also write every figure to this JSON file");
-  cmd->callback([args] { run_eval(*args); });
+  cmd->require_subcommand(0, 1);
+  cmd->callback([args, cmd, gt, est] {
+    if (!cmd->get_subcommands().empty()) return;  // `livgo eval suite ...` ran instead
+    if (gt->count() == 0) throw CLI::RequiredError("--gt");
+    if (est->count() == 0) throw CLI::RequiredError("--est");
+    run_eval(*args);
+  });
 }
 
 }  // namespace livgo::cli

@@ -4,3 +4,4 @@ livgo_add_test(eval_tests
   DEPS livgo_eval)
 livgo_add_test(eval_cli_tests SOURCES eval_cli_test.cpp DEPS livgo_eval)
 add_dependencies(eval_cli_tests livgo)
+include(${CMAKE_CURRENT_LIST_DIR}/suite.cmake)
