@@ -13,64 +13,16 @@ namespace livgo::rtk {
 
 namespace {
 
-// RTKLIB numbers QZSS by PRN (193-202) where SatelliteId keeps the RINEX number (J01 = 1).
-int rtklib_prn_offset(GnssSystem system) {
-  return system == GnssSystem::sbas ? 100 : system == GnssSystem::qzss ? 192 : 0;
-}
-
 // Caller holds the lock.
 SatelliteId satellite_of(int sat) {
-  int prn = 0;
-  const int sys = satsys(sat, &prn);
-  GnssSystem system = GnssSystem::gps;
-  switch (sys) {
-    case SYS_GLO:
-      system = GnssSystem::glonass;
-      break;
-    case SYS_GAL:
-      system = GnssSystem::galileo;
-      break;
-    case SYS_CMP:
-      system = GnssSystem::beidou;
-      break;
-    case SYS_QZS:
-      system = GnssSystem::qzss;
-      break;
-    case SYS_SBS:
-      system = GnssSystem::sbas;
-      break;
-    case SYS_IRN:
-      system = GnssSystem::irnss;
-      break;
-    default:
-      break;
-  }
-  return SatelliteId{system, static_cast<std::uint8_t>(prn - rtklib_prn_offset(system))};
-}
-
-int rtklib_system(GnssSystem system) {
-  switch (system) {
-    case GnssSystem::gps:
-      return SYS_GPS;
-    case GnssSystem::glonass:
-      return SYS_GLO;
-    case GnssSystem::galileo:
-      return SYS_GAL;
-    case GnssSystem::beidou:
-      return SYS_CMP;
-    case GnssSystem::qzss:
-      return SYS_QZS;
-    case GnssSystem::sbas:
-      return SYS_SBS;
-    case GnssSystem::irnss:
-      return SYS_IRN;
-  }
-  return SYS_NONE;
+  const auto id = satellite_id_locked(sat);
+  if (!id) throw Error("navigation: RTKLIB satellite number " + std::to_string(sat) + " has no name");
+  return *id;
 }
 
 // Caller holds the lock.
 int number_of(SatelliteId id) {
-  const int n = satno(rtklib_system(id.system), id.prn + rtklib_prn_offset(id.system));
+  const int n = satellite_number_locked(id);
   if (n <= 0) throw Error("navigation: satellite " + id.to_string() + " has no RTKLIB number");
   return n;
 }

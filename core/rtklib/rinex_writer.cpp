@@ -43,30 +43,6 @@ int table_index(GnssSystem system) {
   return 0;
 }
 
-int rtklib_system(GnssSystem system) {
-  switch (system) {
-    case GnssSystem::gps:
-      return SYS_GPS;
-    case GnssSystem::glonass:
-      return SYS_GLO;
-    case GnssSystem::galileo:
-      return SYS_GAL;
-    case GnssSystem::beidou:
-      return SYS_CMP;
-    case GnssSystem::qzss:
-      return SYS_QZS;
-    case GnssSystem::sbas:
-      return SYS_SBS;
-    case GnssSystem::irnss:
-      return SYS_IRN;
-  }
-  return SYS_NONE;
-}
-
-int rinex_offset(GnssSystem system) {
-  return system == GnssSystem::sbas ? 100 : system == GnssSystem::qzss ? 192 : 0;
-}
-
 void copy_text(char* dest, size_t size, const std::string& text) {
   std::snprintf(dest, size, "%s", text.c_str());
 }
@@ -134,7 +110,7 @@ std::vector<obsd_t> to_obsd(const std::string& path, const GnssEpoch& epoch) {
   std::map<int, obsd_t> by_sat;
   for (const auto& o : epoch.observations) {
     const int sys = rtklib_system(o.sat.system);
-    const int sat = satno(sys, o.sat.prn + rinex_offset(o.sat.system));
+    const int sat = satellite_number_locked(o.sat);
     if (sat <= 0) throw InputError(path, "satellite " + o.sat.to_string() + " unknown to RTKLIB");
     const std::string code_text = o.code_string();
     const uint8_t code = obs2code(code_text.c_str());

@@ -53,42 +53,6 @@ void check_plain_readable_file(const std::string& path) {
   if (!in.get(c)) throw InputError(path, "file is empty");
 }
 
-GnssSystem system_of_rtklib(int sys) {
-  switch (sys) {
-    case SYS_GLO: return GnssSystem::glonass;
-    case SYS_GAL: return GnssSystem::galileo;
-    case SYS_CMP: return GnssSystem::beidou;
-    case SYS_QZS: return GnssSystem::qzss;
-    case SYS_SBS: return GnssSystem::sbas;
-    case SYS_IRN: return GnssSystem::irnss;
-    default: return GnssSystem::gps;
-  }
-}
-
-int rtklib_system(GnssSystem system) {
-  switch (system) {
-    case GnssSystem::gps: return SYS_GPS;
-    case GnssSystem::glonass: return SYS_GLO;
-    case GnssSystem::galileo: return SYS_GAL;
-    case GnssSystem::beidou: return SYS_CMP;
-    case GnssSystem::qzss: return SYS_QZS;
-    case GnssSystem::sbas: return SYS_SBS;
-    case GnssSystem::irnss: return SYS_IRN;
-  }
-  return SYS_NONE;
-}
-
-// RTKLIB numbers SBAS and QZSS by PRN (120-158, 193-202); RINEX and SatelliteId by the
-// short number (S20, J01).
-int rinex_number_offset(GnssSystem system) {
-  return system == GnssSystem::sbas ? 100 : system == GnssSystem::qzss ? 192 : 0;
-}
-
-SatelliteId make_satellite_id(int sys, int rtklib_prn) {
-  const GnssSystem system = system_of_rtklib(sys);
-  return SatelliteId{system, static_cast<std::uint8_t>(rtklib_prn - rinex_number_offset(system))};
-}
-
 std::string trimmed(const char* text, size_t max_len) {
   std::string s(text, strnlen(text, max_len));
   const auto b = s.find_first_not_of(" \t");
@@ -102,7 +66,9 @@ std::vector<GnssObservation> convert_observations(const obsd_t& o, const nav_t* 
   int prn = 0;
   const int sys = satsys(o.sat, &prn);
   if (sys == SYS_NONE) return out;
-  const SatelliteId sat = make_satellite_id(sys, prn);
+  const auto id = satellite_from_rtklib(sys, prn);
+  if (!id) return out;
+  const SatelliteId sat = *id;
   for (int f = 0; f < NFREQ + NEXOBS; ++f) {
     if (o.code[f] == CODE_NONE) continue;
     GnssObservation obs;
@@ -151,17 +117,54 @@ gtime_t to_rtklib(Time t) {
 
 Time from_rtklib(gtime_t g) { return from_gtime(GTime{static_cast<std::int64_t>(g.time), g.sec}); }
 
+int rtklib_system(GnssSystem system) {
+  switch (system) {
+    case GnssSystem::gps: return SYS_GPS;
+    case GnssSystem::glonass: return SYS_GLO;
+    case GnssSystem::galileo: return SYS_GAL;
+    case GnssSystem::beidou: return SYS_CMP;
+    case GnssSystem::qzss: return SYS_QZS;
+    case GnssSystem::sbas: return SYS_SBS;
+    case GnssSystem::irnss: return SYS_IRN;
+  }
+  return SYS_NONE;
+}
+
+std::optional<SatelliteId> satellite_from_rtklib(int sys, int rtklib_prn) {
+  GnssSystem system;
+  int offset = 0;
+  switch (sys) {
+    case SYS_GPS: system = GnssSystem::gps; break;
+    case SYS_GLO: system = GnssSystem::glonass; break;
+    case SYS_GAL: system = GnssSystem::galileo; break;
+    case SYS_CMP: system = GnssSystem::beidou; break;
+    case SYS_QZS: system = GnssSystem::qzss, offset = 192; break;
+    case SYS_SBS: system = GnssSystem::sbas, offset = 100; break;
+    case SYS_IRN: system = GnssSystem::irnss; break;
+    default: return std::nullopt;
+  }
+  return SatelliteId{system, static_cast<std::uint8_t>(rtklib_prn - offset)};
+}
+
+int satellite_number_locked(SatelliteId id) {
+  const int offset = id.system == GnssSystem::sbas ? 100 : id.system == GnssSystem::qzss ? 192 : 0;
+  return satno(rtklib_system(id.system), id.prn + offset);
+}
+
+std::optional<SatelliteId> satellite_id_locked(int number) {
+  int prn = 0;
+  const int sys = satsys(number, &prn);
+  return satellite_from_rtklib(sys, prn);
+}
+
 int satellite_number(SatelliteId id) {
   std::lock_guard<std::mutex> guard(rtklib_mutex());
-  return satno(rtklib_system(id.system), id.prn + rinex_number_offset(id.system));
+  return satellite_number_locked(id);
 }
 
 std::optional<SatelliteId> satellite_id(int number) {
   std::lock_guard<std::mutex> guard(rtklib_mutex());
-  int prn = 0;
-  const int sys = satsys(number, &prn);
-  if (sys == SYS_NONE) return std::nullopt;
-  return make_satellite_id(sys, prn);
+  return satellite_id_locked(number);
 }
 
 // ---- Navigation ----

@@ -20,6 +20,15 @@ struct Navigation::Impl {
   ~Impl();
 };
 
+// Satellite numbering, shared by every adapter source. RTKLIB numbers SBAS and QZSS by PRN
+// (120-158, 193-202); SatelliteId keeps the RINEX number (S20, J01).
+int rtklib_system(GnssSystem system);
+// nullopt for systems livgo has no name for (SYS_NONE, LEO).
+std::optional<SatelliteId> satellite_from_rtklib(int sys, int rtklib_prn);
+// Caller holds rtklib_mutex(). 0 when RTKLIB has no number for the satellite.
+int satellite_number_locked(SatelliteId id);
+std::optional<SatelliteId> satellite_id_locked(int number);
+
 gtime_t to_rtklib(Time t);
 Time from_rtklib(gtime_t g);
 

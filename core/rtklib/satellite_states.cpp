@@ -9,35 +9,6 @@ namespace livgo::rtk {
 
 namespace {
 
-int rinex_offset(GnssSystem system) {
-  return system == GnssSystem::sbas ? 100 : system == GnssSystem::qzss ? 192 : 0;
-}
-
-int rtklib_system(GnssSystem system) {
-  switch (system) {
-    case GnssSystem::gps:
-      return SYS_GPS;
-    case GnssSystem::glonass:
-      return SYS_GLO;
-    case GnssSystem::galileo:
-      return SYS_GAL;
-    case GnssSystem::beidou:
-      return SYS_CMP;
-    case GnssSystem::qzss:
-      return SYS_QZS;
-    case GnssSystem::sbas:
-      return SYS_SBS;
-    case GnssSystem::irnss:
-      return SYS_IRN;
-  }
-  return SYS_NONE;
-}
-
-// Caller holds the lock.
-int number_locked(SatelliteId id) {
-  return satno(rtklib_system(id.system), id.prn + rinex_offset(id.system));
-}
-
 // Caller holds the lock.
 uint8_t code_locked(std::array<char, 2> code) {
   const char text[3] = {code[0], code[1], '\0'};
@@ -63,7 +34,7 @@ const geph_t* first_glonass_ephemeris(const nav_t& nav, int sat) {
 std::optional<SatelliteState> satellite_state(const Navigation& navigation, SatelliteId sat,
                                               Time transmit_time, Time ephemeris_time) {
   std::lock_guard<std::mutex> guard(rtklib_mutex());
-  const int number = number_locked(sat);
+  const int number = satellite_number_locked(sat);
   if (number <= 0) return std::nullopt;
   double rs[6] = {0}, dts[2] = {0}, var = 0.0;
   int svh = 0;
@@ -98,7 +69,7 @@ std::vector<SatelliteId> satellites_in(const Navigation& navigation) {
 double signal_frequency_hz(const Navigation& navigation, SatelliteId sat,
                            std::array<char, 2> code) {
   std::lock_guard<std::mutex> guard(rtklib_mutex());
-  const int number = number_locked(sat);
+  const int number = satellite_number_locked(sat);
   const uint8_t c = code_locked(code);
   if (number <= 0 || c == CODE_NONE) return 0.0;
   return sat2freq(number, c, &navigation.impl().nav);
@@ -108,7 +79,7 @@ double satellite_code_bias_m(const Navigation& navigation, SatelliteId sat,
                              std::array<char, 2> code) {
   std::lock_guard<std::mutex> guard(rtklib_mutex());
   const nav_t& nav = navigation.impl().nav;
-  const int number = number_locked(sat);
+  const int number = satellite_number_locked(sat);
   if (number <= 0) return 0.0;
   const char band = code[0];
   auto sq = [](double x) { return x * x; };

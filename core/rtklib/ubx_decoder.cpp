@@ -16,33 +16,11 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Caller holds the lock (so no adapter function that locks may be called here).
-std::optional<SatelliteId> satellite_of(int sys, int prn) {
-  switch (sys) {
-    case SYS_GPS:
-      return SatelliteId{GnssSystem::gps, static_cast<std::uint8_t>(prn)};
-    case SYS_GLO:
-      return SatelliteId{GnssSystem::glonass, static_cast<std::uint8_t>(prn)};
-    case SYS_GAL:
-      return SatelliteId{GnssSystem::galileo, static_cast<std::uint8_t>(prn)};
-    case SYS_CMP:
-      return SatelliteId{GnssSystem::beidou, static_cast<std::uint8_t>(prn)};
-    case SYS_QZS:
-      return SatelliteId{GnssSystem::qzss, static_cast<std::uint8_t>(prn - 192)};
-    case SYS_SBS:
-      return SatelliteId{GnssSystem::sbas, static_cast<std::uint8_t>(prn - 100)};
-    case SYS_IRN:
-      return SatelliteId{GnssSystem::irnss, static_cast<std::uint8_t>(prn)};
-    default:
-      return std::nullopt;
-  }
-}
-
 // Caller holds the lock. As rtklib_adapter.cpp converts RINEX observations.
 void append_observations(const obsd_t& o, const nav_t& nav, std::vector<GnssObservation>& out) {
   int prn = 0;
   const int sys = satsys(o.sat, &prn);
-  const std::optional<SatelliteId> sat = satellite_of(sys, prn);
+  const std::optional<SatelliteId> sat = satellite_from_rtklib(sys, prn);
   if (!sat) return;
   for (int f = 0; f < NFREQ + NEXOBS; ++f) {
     if (o.code[f] == CODE_NONE) continue;
