@@ -262,8 +262,7 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
 
   progress.begin_stage("building world", 0.0, 0.02);
   ScenarioWorld scene = build_scenario_world(sc.world, static_cast<unsigned>(sc.seed));
-  if (o.trajectory.waypoints == PathTrajectoryOptions().waypoints) {  // preset route
-    o.trajectory.waypoints.clear();
+  if (o.trajectory.waypoints.empty()) {  // the world's route
     for (const auto& w : scene.route) {
       o.trajectory.waypoints.insert(o.trajectory.waypoints.end(), {w.x(), w.y(), w.z()});
     }

@@ -44,9 +44,17 @@ struct ExtrinsicsOptions {
   void bind(ConfigSection& s);
 };
 
+inline PathTrajectoryOptions world_route_trajectory() {
+  PathTrajectoryOptions options;
+  options.waypoints.clear();
+  return options;
+}
+
 struct SimulationOptions {
   ScenarioOptions scenario;
-  PathTrajectoryOptions trajectory;
+  // No waypoints by default: the scenario world's own route. Set trajectory.waypoints to walk
+  // another one through the same world.
+  PathTrajectoryOptions trajectory = world_route_trajectory();
   ImuNoiseOptions imu;
   LidarSimOptions lidar;
   CameraSimOptions camera;
