@@ -34,6 +34,7 @@ set(LIVGO_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
 add_subdirectory(core)
 add_subdirectory(rosmsg)
 add_subdirectory(ingest)
+add_subdirectory(estimator)
 add_subdirectory(sim)
 add_subdirectory(eval)
 add_subdirectory(app)

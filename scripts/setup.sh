@@ -20,6 +20,8 @@ packages=(
   libembree-dev libopencv-dev librosbag-storage-dev libsensor-msgs-dev
   libstd-msgs-dev python3-rosbag python3-genmsg
   libgeographiclib-dev libproj-dev
+  # estimator tools: PLY/PCD point-cloud readers (`livgo lidar register`)
+  libpcl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # plotting (eval) via Debian's python

@@ -1,0 +1,99 @@
+#include "estimator/esikf/imu_initializer.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <sstream>
+
+namespace livgo::esikf {
+
+void ImuInitOptions::bind(ConfigSection& s) {
+  s.field("window_s", window_s, "IMU time collected before initialising, s");
+  s.field("gravity_mps2", gravity_mps2, "local gravity magnitude");
+  s.field("static_gyro_std_radps", static_gyro_std_radps, "static when the gyro spread is below");
+  s.field("static_accel_std_mps2", static_accel_std_mps2,
+          "static when the accelerometer spread is below");
+  s.field("attitude_sigma_rad", attitude_sigma_rad, "roll/pitch prior after a static start");
+  s.field("moving_attitude_sigma_rad", moving_attitude_sigma_rad,
+          "roll/pitch prior after a moving start");
+  s.field("yaw_sigma_rad", yaw_sigma_rad, "yaw prior (the first pose defines G's yaw)");
+  s.field("moving_velocity_sigma_mps", moving_velocity_sigma_mps, "velocity prior, moving start");
+  s.field("static_velocity_sigma_mps", static_velocity_sigma_mps, "velocity prior, static start");
+  s.field("gyro_bias_sigma_radps", gyro_bias_sigma_radps);
+  s.field("accel_bias_sigma_mps2", accel_bias_sigma_mps2);
+  s.field("gravity_sigma_rad", gravity_sigma_rad);
+  s.field("clock_bias_sigma_m", clock_bias_sigma_m);
+  s.field("clock_drift_sigma_mps", clock_drift_sigma_mps);
+  s.field("exposure_sigma", exposure_sigma);
+}
+
+std::optional<ImuInitResult> ImuInitializer::add(const ImuSample& sample) {
+  if (!sample.gyro.allFinite() || !sample.accel.allFinite()) return std::nullopt;
+  if (!samples_.empty() && !(samples_.back().t < sample.t)) return std::nullopt;
+  samples_.push_back(sample);
+  if (samples_.size() < 10 || diff_seconds(samples_.back().t, samples_.front().t) < options_.window_s) {
+    return std::nullopt;
+  }
+  ImuInitResult result = initialise();
+  samples_.clear();
+  return result;
+}
+
+ImuInitResult ImuInitializer::initialise() const {
+  const double n = static_cast<double>(samples_.size());
+  Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero(), accel_mean = Eigen::Vector3d::Zero();
+  for (const auto& s : samples_) {
+    gyro_mean += s.gyro / n;
+    accel_mean += s.accel / n;
+  }
+  double gyro_var = 0.0, accel_var = 0.0;
+  for (const auto& s : samples_) {
+    gyro_var += (s.gyro - gyro_mean).squaredNorm() / n;
+    accel_var += (s.accel - accel_mean).squaredNorm() / n;
+  }
+  const double gyro_std = std::sqrt(gyro_var), accel_std = std::sqrt(accel_var);
+
+  ImuInitResult r;
+  r.static_start =
+      gyro_std < options_.static_gyro_std_radps && accel_std < options_.static_accel_std_mps2;
+  State& x = r.state;
+  x.t = samples_.back().t;
+  // The specific force at rest points up: rotate it onto +z (no yaw: G's yaw is the body's).
+  x.R = Eigen::Quaterniond::FromTwoVectors(accel_mean, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  x.gravity = Eigen::Vector3d(0.0, 0.0, -options_.gravity_mps2);
+  x.gyro_bias = r.static_start ? gyro_mean : Eigen::Vector3d::Zero();
+
+  Covariance& P = r.covariance;
+  P.setZero();
+  const double att = r.static_start ? options_.attitude_sigma_rad : options_.moving_attitude_sigma_rad;
+  // Rotation error is in the body frame; roll/pitch uncertain, yaw fixed by convention. Body
+  // axes are close enough to G's for the prior when level; otherwise the LiDAR settles it.
+  Eigen::Matrix3d rot_cov_world = Eigen::Vector3d(att * att, att * att,
+                                                  options_.yaw_sigma_rad * options_.yaw_sigma_rad)
+                                      .asDiagonal();
+  P.block<3, 3>(idx::rot, idx::rot) = x.R.transpose() * rot_cov_world * x.R;
+  P.block<3, 3>(idx::pos, idx::pos) = Eigen::Matrix3d::Identity() * 1e-6;
+  const double v = r.static_start ? options_.static_velocity_sigma_mps
+                                  : options_.moving_velocity_sigma_mps;
+  P.block<3, 3>(idx::vel, idx::vel) = Eigen::Matrix3d::Identity() * v * v;
+  P.block<3, 3>(idx::gyro_bias, idx::gyro_bias) =
+      Eigen::Matrix3d::Identity() * std::pow(options_.gyro_bias_sigma_radps, 2);
+  P.block<3, 3>(idx::accel_bias, idx::accel_bias) =
+      Eigen::Matrix3d::Identity() * std::pow(options_.accel_bias_sigma_mps2, 2);
+  P.block<2, 2>(idx::gravity, idx::gravity) =
+      Eigen::Matrix2d::Identity() * std::pow(options_.gravity_sigma_rad, 2);
+  P(idx::exposure, idx::exposure) = std::pow(options_.exposure_sigma, 2);
+  P.block<kNumClockSystems, kNumClockSystems>(idx::clock, idx::clock).diagonal().setConstant(
+      std::pow(options_.clock_bias_sigma_m, 2));
+  P(idx::drift, idx::drift) = std::pow(options_.clock_drift_sigma_mps, 2);
+
+  std::ostringstream s;
+  s.precision(4);
+  s << (r.static_start ? "static" : "moving") << " start over " << samples_.size()
+    << " IMU samples (gyro spread " << gyro_std << " rad/s, accel spread " << accel_std
+    << " m/s^2, |f| " << accel_mean.norm() << " m/s^2)";
+  if (r.static_start) s << ", gyro bias " << gyro_mean.transpose();
+  r.summary = s.str();
+  return r;
+}
+
+}  // namespace livgo::esikf

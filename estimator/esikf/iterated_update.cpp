@@ -1,0 +1,123 @@
+#include "estimator/esikf/iterated_update.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+namespace livgo::esikf {
+
+void IteratedUpdateOptions::bind(ConfigSection& s) {
+  s.field("max_iterations", max_iterations, "iterations of the iterated update");
+  s.field("converged_rotation_rad", converged_rotation_rad, "step below which it has converged");
+  s.field("converged_position_m", converged_position_m, "step below which it has converged");
+  s.field("reassociate_factor", reassociate_factor,
+          "re-associate while the step exceeds this times the convergence limits");
+}
+
+namespace {
+
+struct NormalEquations {
+  Covariance HtVH = Covariance::Zero();
+  ErrorVector HtVr = ErrorVector::Zero();
+};
+
+// Accumulates H^T V^-1 H and H^T V^-1 r over the touched columns only: LiDAR touches 6 of 23.
+NormalEquations normal_equations(const Linearization& lin) {
+  const int k = static_cast<int>(lin.columns.size());
+  const Eigen::VectorXd w = lin.variance.cwiseInverse();
+  const Eigen::MatrixXd Hw = lin.jacobian.transpose() * w.asDiagonal();  // k x m
+  const Eigen::MatrixXd HtVH = Hw * lin.jacobian;
+  const Eigen::VectorXd HtVr = Hw * lin.residual;
+  NormalEquations n;
+  for (int a = 0; a < k; ++a) {
+    n.HtVr[lin.columns[a]] += HtVr[a];
+    for (int b = 0; b < k; ++b) n.HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
+  }
+  return n;
+}
+
+Eigen::MatrixXd dense_jacobian(const Linearization& lin) {
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(lin.rows(), idx::dim);
+  for (size_t c = 0; c < lin.columns.size(); ++c) H.col(lin.columns[c]) = lin.jacobian.col(c);
+  return H;
+}
+
+// Inverse of the boxminus Jacobian: only its rotation and gravity blocks differ from I.
+Covariance inverse_boxminus_jacobian(const Covariance& J) {
+  Covariance inv = Covariance::Identity();
+  inv.block<3, 3>(idx::rot, idx::rot) = J.block<3, 3>(idx::rot, idx::rot).inverse();
+  inv.block<2, 2>(idx::gravity, idx::gravity) =
+      J.block<2, 2>(idx::gravity, idx::gravity).inverse();
+  return inv;
+}
+
+bool valid_linearization(const Linearization& lin) {
+  const int m = lin.rows();
+  return m > 0 && lin.jacobian.rows() == m &&
+         lin.jacobian.cols() == static_cast<Eigen::Index>(lin.columns.size()) &&
+         lin.variance.size() == m && lin.residual.allFinite() && lin.jacobian.allFinite() &&
+         (lin.variance.array() > 0.0).all();
+}
+
+}  // namespace
+
+UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
+                             const IteratedUpdateOptions& options) {
+  UpdateResult result;
+  const State prior = x;
+  const Covariance prior_cov = P;
+  State iterate = x;
+  Covariance posterior_cov = P;
+  bool reassociate = true;
+  Linearization lin;
+
+  for (int it = 0; it < std::max(1, options.max_iterations); ++it) {
+    if (!model.linearize(iterate, reassociate, lin) || !valid_linearization(lin)) break;
+    result.applied = true;
+    result.iterations = it + 1;
+    result.rows = lin.rows();
+
+    const ErrorVector dx = boxminus(iterate, prior);
+    const Covariance J_inv = inverse_boxminus_jacobian(boxminus_jacobian(iterate, prior));
+    // The prior, moved to the current iterate's tangent space.
+    const Covariance P_it = J_inv * prior_cov * J_inv.transpose();
+    const ErrorVector offset = J_inv * dx;  // where the prior mean lies, seen from the iterate
+
+    const NormalEquations ne = normal_equations(lin);
+    result.information = ne.HtVH;
+    ErrorVector step;
+    if (lin.rows() > idx::dim) {
+      // Information form: (P^-1 + H^T V^-1 H) d = H^T V^-1 r - P^-1 offset.
+      const Covariance P_inv = P_it.ldlt().solve(Covariance::Identity());
+      const Covariance A = P_inv + ne.HtVH;
+      const Eigen::LDLT<Covariance> A_ldlt(A);
+      step = A_ldlt.solve(ne.HtVr - P_inv * offset);
+      posterior_cov = A_ldlt.solve(Covariance::Identity());
+    } else {
+      const Eigen::MatrixXd H = dense_jacobian(lin);
+      Eigen::MatrixXd S = H * P_it * H.transpose();
+      S.diagonal() += lin.variance;
+      const Eigen::MatrixXd K = P_it * H.transpose() * S.ldlt().solve(Eigen::MatrixXd::Identity(lin.rows(), lin.rows()));
+      step = -offset + K * (lin.residual + H * offset);
+      posterior_cov = (Covariance::Identity() - K * H) * P_it;
+    }
+    if (!step.allFinite()) {
+      result.applied = false;
+      break;
+    }
+    iterate = boxplus(iterate, step);
+
+    const double rot_step = step.segment<3>(idx::rot).norm();
+    const double pos_step = step.segment<3>(idx::pos).norm();
+    result.converged =
+        rot_step < options.converged_rotation_rad && pos_step < options.converged_position_m;
+    if (result.converged) break;
+    reassociate = rot_step > options.reassociate_factor * options.converged_rotation_rad ||
+                  pos_step > options.reassociate_factor * options.converged_position_m;
+  }
+  if (!result.applied) return result;
+  x = iterate;
+  P = 0.5 * (posterior_cov + posterior_cov.transpose());
+  return result;
+}
+
+}  // namespace livgo::esikf

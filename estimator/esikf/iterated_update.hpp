@@ -1,0 +1,58 @@
+#pragma once
+// The one iterated ESIKF update every sensor uses (FAST-LIO2 / FAST-LIVO2 form). A sensor
+// provides a MeasurementModel; the update relinearises it at each iterate, lets it
+// re-associate while the state still moves, and solves in information form when there are
+// more measurements than states (LiDAR) and in covariance form otherwise (GNSS).
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/config.hpp"
+#include "estimator/esikf/state.hpp"
+
+namespace livgo::esikf {
+
+// A model linearised at one state: residual r = z - h(x), Jacobian of h over the error-state
+// columns it touches, and independent measurement noise (variance per row).
+struct Linearization {
+  Eigen::VectorXd residual;
+  Eigen::MatrixXd jacobian;  // rows x columns.size(): d h(x (+) d) / d d at d = 0
+  std::vector<int> columns;  // error-state indices, see state.hpp
+  Eigen::VectorXd variance;
+
+  int rows() const { return static_cast<int>(residual.size()); }
+};
+
+class MeasurementModel {
+ public:
+  virtual ~MeasurementModel() = default;
+  // Linearises at x. `reassociate` is true on the first iteration and while the state still
+  // moves more than IteratedUpdateOptions allow; a model with data association (LiDAR
+  // planes) redoes it then and keeps it otherwise. Returns false when it has nothing to say.
+  virtual bool linearize(const State& x, bool reassociate, Linearization& out) = 0;
+};
+
+// YAML section `update`.
+struct IteratedUpdateOptions {
+  int max_iterations = 5;
+  // Converged when the step is below these (rad, m): FAST-LIO2 uses 1e-3 on every entry.
+  double converged_rotation_rad = 1e-4;
+  double converged_position_m = 1e-3;
+  // Re-associate while the step is larger than this factor times the convergence limits.
+  double reassociate_factor = 10.0;
+  void bind(ConfigSection& s);
+};
+
+struct UpdateResult {
+  bool applied = false;   // false: the model returned nothing, state and covariance unchanged
+  bool converged = false;
+  int iterations = 0;
+  int rows = 0;           // measurements in the last linearisation
+  // H^T V^-1 H of the last linearisation (the update's information on each state column):
+  // the degeneracy measure reads its pose blocks.
+  Covariance information = Covariance::Zero();
+};
+
+UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
+                             const IteratedUpdateOptions& options);
+
+}  // namespace livgo::esikf

@@ -1,0 +1,54 @@
+#pragma once
+// The ESIKF's manifold: the navigation state of core/state.hpp with its 23-dimensional error
+// state, boxplus/boxminus and the Jacobian of boxminus the iterated update needs.
+//
+// Error-state layout (indices into a 23-vector), as in the paper:
+//   [0,3) rotation (right perturbation: R (+) d = R Exp(d))   [3,6) position   [6,9) velocity
+//   [9,12) gyro bias   [12,15) accel bias   [15,17) gravity on S2   [17] inverse exposure
+//   [18,22) receiver clock bias per ClockSystem, m   [22] receiver clock drift, m/s
+#include <Eigen/Core>
+
+#include "core/state.hpp"
+
+namespace livgo::esikf {
+
+namespace idx {
+constexpr int rot = 0;
+constexpr int pos = 3;
+constexpr int vel = 6;
+constexpr int gyro_bias = 9;
+constexpr int accel_bias = 12;
+constexpr int gravity = 15;  // 2 columns
+constexpr int exposure = 17;
+constexpr int clock = 18;  // kNumClockSystems columns
+constexpr int drift = 22;
+constexpr int dim = 23;
+}  // namespace idx
+static_assert(idx::clock + kNumClockSystems == idx::drift, "clock block layout");
+static_assert(idx::dim == NavState::kErrorDim, "error-state dimension");
+
+using State = NavState;
+using ErrorVector = Eigen::Matrix<double, idx::dim, 1>;
+using Covariance = Eigen::Matrix<double, idx::dim, idx::dim>;
+
+// Orthonormal basis (3x2) of the tangent plane of S2 at g. Deterministic in g, so that the
+// gravity error of two states with the same gravity is expressed in the same basis.
+Eigen::Matrix<double, 3, 2> s2_basis(const Eigen::Vector3d& g);
+// g (+) d = Exp(B(g) d) g: rotates g by the angle |d| (rad), keeping its norm.
+Eigen::Vector3d s2_boxplus(const Eigen::Vector3d& g, const Eigen::Vector2d& d);
+// a (-) b: the d with b (+) d = a (for a, b of equal norm).
+Eigen::Vector2d s2_boxminus(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+State boxplus(const State& x, const ErrorVector& d);
+// a (-) b, so that boxplus(b, boxminus(a, b)) == a.
+ErrorVector boxminus(const State& a, const State& b);
+
+// d/dd [(x (+) d) (-) x0] at d = 0: identity except the rotation block (Jr^-1 of
+// Log(R0^T R)) and the gravity block. The iterated update moves the prior covariance to the
+// current iterate with it.
+Covariance boxminus_jacobian(const State& x, const State& x0);
+
+// True when every field is finite and R is a rotation (within 1e-6).
+bool is_valid(const State& x);
+
+}  // namespace livgo::esikf

@@ -1,0 +1,391 @@
+#include "estimator/estimator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/lie.hpp"
+#include "estimator/lidar/undistortion.hpp"
+
+namespace livgo {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+ImuSample interpolate(const ImuSample& a, const ImuSample& b, Time t) {
+  const double span = diff_seconds(b.t, a.t);
+  const double w = span > 0.0 ? diff_seconds(t, a.t) / span : 0.0;
+  ImuSample s;
+  s.t = t;
+  s.gyro = (1.0 - w) * a.gyro + w * b.gyro;
+  s.accel = (1.0 - w) * a.accel + w * b.accel;
+  return s;
+}
+
+std::string format_seconds(double s) {
+  std::ostringstream o;
+  o.precision(3);
+  o << std::fixed << s << " s";
+  return o.str();
+}
+
+}  // namespace
+
+void EstimatorLimits::bind(ConfigSection& s) {
+  s.field("max_imu_gap_s", max_imu_gap_s, "longer IMU gaps re-localise the filter");
+  s.field("max_scan_duration_s", max_scan_duration_s, "longer sweeps are rejected");
+  s.field("min_points", min_points, "frames with fewer usable points are skipped");
+  s.field("min_matches", min_matches, "fewer plane matches: no LiDAR update");
+  s.field("sliding_map_every_s", sliding_map_every_s, "how often far voxels are dropped");
+}
+
+void GnssFusionOptions::bind(ConfigSection& s) {
+  s.field("enable", enable, "tightly coupled GNSS updates (not in this build yet)");
+}
+void VisualOptions::bind(ConfigSection& s) {
+  s.field("enable", enable, "visual photometric update (not in this build yet)");
+}
+
+EstimatorOptions EstimatorOptions::from_config(const Config& config) {
+  EstimatorOptions o;
+  config.read("rig", o.rig);
+  config.read("propagation", o.propagation);
+  config.read("update", o.update);
+  config.read("imu_init", o.imu_init);
+  config.read("lidar", o.lidar);
+  config.read("lidar_noise", o.lidar_noise);
+  config.read("voxel_map", o.voxel_map);
+  config.read("degeneracy", o.degeneracy);
+  config.read("estimator", o.limits);
+  config.read("gnss", o.gnss);
+  config.read("visual", o.visual);
+  return o;
+}
+
+void EstimatorOptions::write(ConfigWriter& w) {
+  w.add("rig", rig);
+  w.add("propagation", propagation);
+  w.add("update", update);
+  w.add("imu_init", imu_init);
+  w.add("lidar", lidar);
+  w.add("lidar_noise", lidar_noise);
+  w.add("voxel_map", voxel_map);
+  w.add("degeneracy", degeneracy);
+  w.add("estimator", limits);
+  w.add("gnss", gnss);
+  w.add("visual", visual);
+}
+
+const char* to_string(FrameStatus status) {
+  switch (status) {
+    case FrameStatus::ok:
+      return "ok";
+    case FrameStatus::imu_only:
+      return "imu_only";
+    case FrameStatus::first_frame:
+      return "first_frame";
+    case FrameStatus::skipped:
+      return "skipped";
+  }
+  return "?";
+}
+
+Estimator::Estimator(EstimatorOptions options)
+    : options_(std::move(options)),
+      noise_(esikf::make_process_noise(options_.propagation, options_.rig.imu.gyro_noise,
+                                       options_.rig.imu.accel_noise,
+                                       options_.rig.imu.gyro_bias_walk,
+                                       options_.rig.imu.accel_bias_walk)),
+      imu_T_lidar_(options_.rig.lidar.imu_T_lidar),
+      initializer_(options_.imu_init),
+      map_(std::make_unique<lidar::VoxelMap>(options_.voxel_map)),
+      degeneracy_(options_.degeneracy) {
+  imu_T_lidar_.linear() = normalize_rotation(imu_T_lidar_.linear());
+  options_.lidar.blind_m = options_.rig.lidar.blind_m;
+}
+
+Estimator::~Estimator() = default;
+
+void Estimator::drop(const std::string& reason) { ++drops_[reason]; }
+
+bool Estimator::pop_result(FrameResult& out) {
+  if (results_.empty()) return false;
+  out = std::move(results_.front());
+  results_.pop_front();
+  return true;
+}
+
+std::vector<std::string> Estimator::take_events() {
+  std::vector<std::string> out;
+  out.swap(events_);
+  return out;
+}
+
+void Estimator::feed_imu(const ImuSample& sample) {
+  if (!sample.gyro.allFinite() || !sample.accel.allFinite()) {
+    drop("imu: non-finite sample");
+    return;
+  }
+  if (have_imu_ && !(newest_imu_t_ < sample.t)) {
+    drop(sample.t == newest_imu_t_ ? "imu: duplicate stamp" : "imu: stamp went backwards");
+    return;
+  }
+  if (have_imu_) {
+    const double gap = diff_seconds(sample.t, newest_imu_t_);
+    if (gap > options_.limits.max_imu_gap_s) {
+      relocalise("IMU gap of " + format_seconds(gap) + " at " + sample.t.to_iso_gpst());
+    }
+  }
+  newest_imu_t_ = sample.t;
+  have_imu_ = true;
+
+  if (!initialized_) {
+    if (auto init = initializer_.add(sample)) {
+      state_ = init->state;
+      covariance_ = init->covariance;
+      last_imu_ = sample;
+      have_last_imu_ = true;
+      initialized_ = true;
+      events_.push_back("initialised at " + sample.t.to_iso_gpst() + ": " + init->summary);
+    }
+    // Scans that ended before the initial state cannot be used.
+    while (!scans_.empty() && initialized_ && scans_.front().end() <= state_.t) {
+      emit_skipped(scans_.front(), "before IMU initialisation");
+      scans_.pop_front();
+    }
+    return;
+  }
+  imu_buffer_.push_back(sample);
+  process_ready_scans();
+}
+
+void Estimator::relocalise(const std::string& reason) {
+  // The pose before the gap stays the best guess; velocity and pose priors are widened so the
+  // next LiDAR updates re-localise in the existing map. Before initialisation: start over.
+  if (!initialized_) {
+    initializer_.reset();
+    events_.push_back(reason + ": IMU initialisation restarted");
+    return;
+  }
+  events_.push_back(reason + ": re-localising (velocity reset, pose prior widened)");
+  imu_buffer_.clear();
+  have_last_imu_ = false;
+  state_.v.setZero();
+  covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel) =
+      Eigen::Matrix3d::Identity() * std::pow(options_.imu_init.moving_velocity_sigma_mps, 2);
+  covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot) += Eigen::Matrix3d::Identity() * 0.01;
+  covariance_.block<3, 3>(esikf::idx::pos, esikf::idx::pos) += Eigen::Matrix3d::Identity() * 1.0;
+  // Scans inside the gap have no IMU to undistort them.
+  while (!scans_.empty()) {
+    emit_skipped(scans_.front(), "inside an IMU gap");
+    scans_.pop_front();
+  }
+}
+
+void Estimator::feed_lidar(LidarScan scan) {
+  const Time end = scan.end();
+  const double duration = diff_seconds(end, scan.start);
+  if (!(duration >= 0.0) || duration > options_.limits.max_scan_duration_s) {
+    emit_skipped(scan, "sweep of " + format_seconds(duration) + " (point times corrupt)");
+    return;
+  }
+  if (have_scan_ && !(last_scan_end_ < end)) {
+    emit_skipped(scan, "scan end not after the previous scan's (time went backwards)");
+    return;
+  }
+  last_scan_end_ = end;
+  have_scan_ = true;
+  scans_.push_back(std::move(scan));
+  if (initialized_) process_ready_scans();
+}
+
+void Estimator::finish() {
+  while (!scans_.empty()) {
+    emit_skipped(scans_.front(), "end of input before IMU covered the sweep");
+    scans_.pop_front();
+  }
+}
+
+void Estimator::emit_skipped(const LidarScan& scan, const std::string& reason) {
+  FrameResult r;
+  r.t = scan.end();
+  r.status = FrameStatus::skipped;
+  r.reason = reason;
+  r.state = state_;
+  r.covariance = covariance_;
+  r.points_raw = scan.points.size();
+  drop("lidar: " + reason);
+  results_.push_back(std::move(r));
+}
+
+void Estimator::process_ready_scans() {
+  while (!scans_.empty() && initialized_ && have_imu_ && newest_imu_t_ >= scans_.front().end()) {
+    const LidarScan scan = std::move(scans_.front());
+    scans_.pop_front();
+    if (scan.end() <= state_.t) {
+      emit_skipped(scan, "ends before the filter's current time");
+      continue;
+    }
+    process_scan(scan);
+  }
+}
+
+void Estimator::propagate_to(Time t, std::vector<lidar::MotionSample>* motion) {
+  if (!have_last_imu_) {
+    // After a gap: restart propagation at the first sample after it.
+    if (imu_buffer_.empty()) return;
+    last_imu_ = imu_buffer_.front();
+    imu_buffer_.pop_front();
+    state_.t = last_imu_.t;
+    have_last_imu_ = true;
+  }
+  auto step = [&](const ImuSample& next) {
+    if (motion) {
+      const double dt = diff_seconds(next.t, last_imu_.t);
+      const Eigen::Vector3d gyro = 0.5 * (last_imu_.gyro + next.gyro) - state_.gyro_bias;
+      const Eigen::Vector3d accel = 0.5 * (last_imu_.accel + next.accel) - state_.accel_bias;
+      lidar::MotionSample m;
+      m.t = state_.t;
+      m.R = state_.R;
+      m.p = state_.p;
+      m.v = state_.v;
+      m.gyro = gyro;
+      m.accel_world = state_.R * so3::exp(0.5 * gyro * dt) * accel + state_.gravity;
+      motion->push_back(m);
+    }
+    esikf::propagate(state_, covariance_, last_imu_, next, noise_);
+    last_imu_ = next;
+  };
+  while (!imu_buffer_.empty() && imu_buffer_.front().t <= t) {
+    step(imu_buffer_.front());
+    imu_buffer_.pop_front();
+  }
+  if (state_.t < t && !imu_buffer_.empty()) step(interpolate(last_imu_, imu_buffer_.front(), t));
+}
+
+void Estimator::process_scan(const LidarScan& scan) {
+  const auto frame_start = Clock::now();
+  FrameResult r;
+  r.t = scan.end();
+  r.points_raw = scan.points.size();
+
+  auto t0 = Clock::now();
+  lidar::PreprocessOptions full = options_.lidar;
+  full.downsample_voxel_m = 0.0;
+  full.point_stride = 1;
+  const std::vector<lidar::ScanPoint> valid = lidar::preprocess(scan, full);
+  const std::vector<lidar::ScanPoint> used = lidar::preprocess(scan, options_.lidar);
+  r.timings.preprocess_ms = ms_since(t0);
+
+  t0 = Clock::now();
+  std::vector<lidar::MotionSample> motion;
+  const esikf::State before = state_;
+  const esikf::Covariance before_cov = covariance_;
+  propagate_to(scan.end(), &motion);
+  r.timings.propagate_ms = ms_since(t0);
+  if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
+    state_ = before;
+    covariance_ = before_cov;
+    relocalise("propagation produced an invalid state at " + scan.end().to_iso_gpst());
+    emit_skipped(scan, "propagation failed");
+    return;
+  }
+  const Eigen::Matrix3d predicted_R = state_.R;
+  const Eigen::Vector3d predicted_p = state_.p;
+  r.points_used = used.size();
+  if (static_cast<int>(used.size()) < options_.limits.min_points) {
+    r.status = FrameStatus::imu_only;
+    r.reason = "only " + std::to_string(used.size()) +
+               " usable points (NaN, inside the blind distance or out of range)";
+    drop("lidar: too few usable points");
+    r.state = state_;
+    r.covariance = covariance_;
+    r.degeneracy.degenerate = true;
+    r.timings.total_ms = ms_since(frame_start);
+    results_.push_back(std::move(r));
+    return;
+  }
+
+  t0 = Clock::now();
+  const std::vector<Eigen::Vector3d> body =
+      lidar::undistort(used, scan.start, motion, predicted_R, predicted_p, imu_T_lidar_);
+  std::vector<Eigen::Vector3d> lidar_points;
+  lidar_points.reserve(used.size());
+  for (const auto& p : used) lidar_points.push_back(p.position);
+  const std::vector<Eigen::Matrix3d> body_cov =
+      lidar::imu_frame_covariances(lidar_points, imu_T_lidar_.linear(), options_.lidar_noise);
+  r.timings.undistort_ms = ms_since(t0);
+
+  t0 = Clock::now();
+  if (!map_started_) {
+    r.status = FrameStatus::first_frame;
+  } else {
+    const esikf::State prior = state_;
+    const esikf::Covariance prior_cov = covariance_;
+    lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, options_.lidar_noise);
+    const esikf::UpdateResult u = esikf::iterated_update(state_, covariance_, model, options_.update);
+    r.points_matched = model.matched();
+    r.iterations = u.iterations;
+    if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
+      state_ = prior;
+      covariance_ = prior_cov;
+      r.status = FrameStatus::imu_only;
+      r.reason = "LiDAR update produced an invalid state; kept the prediction";
+    } else if (!u.applied || static_cast<int>(model.matched()) < options_.limits.min_matches) {
+      if (u.applied) {
+        state_ = prior;
+        covariance_ = prior_cov;
+      }
+      r.status = FrameStatus::imu_only;
+      r.reason = "only " + std::to_string(model.matched()) + " plane matches";
+    } else {
+      r.status = FrameStatus::ok;
+    }
+    r.degeneracy = degeneracy_.add(r.status == FrameStatus::ok ? u.information
+                                                               : esikf::Covariance::Zero());
+  }
+  r.timings.update_ms = ms_since(t0);
+
+  t0 = Clock::now();
+  if (r.status == FrameStatus::ok || r.status == FrameStatus::first_frame) {
+    std::vector<lidar::MapPoint> world;
+    world.reserve(body.size());
+    const Eigen::Matrix3d rot_cov = covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot);
+    const Eigen::Matrix3d pos_cov = covariance_.block<3, 3>(esikf::idx::pos, esikf::idx::pos);
+    for (size_t i = 0; i < body.size(); ++i) {
+      const Eigen::Matrix3d Rp_hat = state_.R * hat(body[i]);
+      world.push_back(lidar::MapPoint{
+          state_.R * body[i] + state_.p,
+          state_.R * body_cov[i] * state_.R.transpose() + Rp_hat * rot_cov * Rp_hat.transpose() +
+              pos_cov});
+    }
+    map_->insert(world);
+    map_started_ = true;
+    if (diff_seconds(r.t, last_sliding_) > options_.limits.sliding_map_every_s) {
+      map_->remove_far_from(state_.p);
+      last_sliding_ = r.t;
+    }
+  }
+  r.timings.map_ms = ms_since(t0);
+  r.timings.total_ms = ms_since(frame_start);
+
+  // The output cloud: every valid return, undistorted like `body` (relative to the
+  // propagated scan-end pose) and placed in G with the posterior.
+  const std::vector<Eigen::Vector3d> all_body =
+      lidar::undistort(valid, scan.start, motion, predicted_R, predicted_p, imu_T_lidar_);
+  r.points_world.reserve(all_body.size());
+  r.intensities.reserve(all_body.size());
+  for (size_t i = 0; i < all_body.size(); ++i) {
+    r.points_world.push_back((state_.R * all_body[i] + state_.p).cast<float>());
+    r.intensities.push_back(valid[i].intensity);
+  }
+  r.state = state_;
+  r.covariance = covariance_;
+  results_.push_back(std::move(r));
+}
+
+}  // namespace livgo

@@ -1,0 +1,158 @@
+#pragma once
+// The estimator facade: sensor data in (core types, any order within a small window), one
+// FrameResult per LiDAR frame out. No I/O: what happened (skipped frames, gaps, resets) is in
+// the results and in take_events(), for the pipeline to log and report.
+//
+//   Estimator est(options);
+//   for (msg : stream) { est.feed_imu(...) / est.feed_lidar(...); while (est.pop_result(r)) ...; }
+//   est.finish(); while (est.pop_result(r)) ...;
+#include <Eigen/Core>
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/imu.hpp"
+#include "core/lidar.hpp"
+#include "core/rig.hpp"
+#include "estimator/esikf/imu_initializer.hpp"
+#include "estimator/esikf/imu_propagation.hpp"
+#include "estimator/esikf/iterated_update.hpp"
+#include "estimator/lidar/degeneracy.hpp"
+#include "estimator/lidar/point_to_plane.hpp"
+#include "estimator/lidar/preprocess.hpp"
+#include "estimator/lidar/undistortion.hpp"
+#include "estimator/lidar/voxel_map.hpp"
+
+namespace livgo {
+
+// YAML section `estimator`: limits on the input.
+struct EstimatorLimits {
+  double max_imu_gap_s = 0.5;     // a longer gap re-localises (velocity and pose prior widened)
+  double max_scan_duration_s = 0.5;  // longer sweeps are rejected as corrupt
+  int min_points = 20;            // fewer usable points: the frame is skipped
+  int min_matches = 10;           // fewer plane matches: no LiDAR update (IMU only)
+  double sliding_map_every_s = 1.0;  // how often far voxels are dropped
+  void bind(ConfigSection& s);
+};
+
+// YAML sections `gnss` and `visual`: the switches of the updates later issues add (GNSS
+// fusion, visual photometric update). They exist now so configurations stay valid; with this
+// build both updates are unavailable and `enable: true` is reported, not silently ignored.
+struct GnssFusionOptions {
+  bool enable = false;
+  void bind(ConfigSection& s);
+};
+struct VisualOptions {
+  bool enable = false;
+  void bind(ConfigSection& s);
+};
+
+struct EstimatorOptions {
+  esikf::PropagationOptions propagation;
+  esikf::IteratedUpdateOptions update;
+  esikf::ImuInitOptions imu_init;
+  lidar::PreprocessOptions lidar;
+  lidar::LidarNoiseOptions lidar_noise;
+  lidar::VoxelMapOptions voxel_map;
+  lidar::DegeneracyOptions degeneracy;
+  EstimatorLimits limits;
+  GnssFusionOptions gnss;
+  VisualOptions visual;
+  RigOptions rig;
+
+  // Reads every estimator section (and `rig`) of a configuration.
+  static EstimatorOptions from_config(const Config& config);
+  void write(ConfigWriter& writer);
+};
+
+enum class FrameStatus {
+  ok,            // LiDAR update applied
+  imu_only,      // propagated, no usable LiDAR update (too few matches); map not extended
+  first_frame,   // the first frame after initialisation: it starts the map
+  skipped,       // not used; reason says why
+};
+const char* to_string(FrameStatus status);
+
+struct FrameTimings {
+  double preprocess_ms = 0.0;
+  double propagate_ms = 0.0;
+  double undistort_ms = 0.0;
+  double update_ms = 0.0;
+  double map_ms = 0.0;
+  double total_ms = 0.0;  // everything above
+};
+
+struct FrameResult {
+  Time t;  // scan end
+  FrameStatus status = FrameStatus::skipped;
+  std::string reason;  // for skipped / imu_only frames
+  esikf::State state;
+  esikf::Covariance covariance = esikf::Covariance::Zero();
+  // Every valid return of the scan (before downsampling), undistorted, in G.
+  std::vector<Eigen::Vector3f> points_world;
+  std::vector<float> intensities;
+  lidar::DegeneracyMeasure degeneracy;
+  size_t points_raw = 0, points_used = 0, points_matched = 0;
+  int iterations = 0;
+  FrameTimings timings;
+};
+
+class Estimator {
+ public:
+  explicit Estimator(EstimatorOptions options);
+  ~Estimator();
+
+  void feed_imu(const ImuSample& sample);
+  void feed_lidar(LidarScan scan);
+  // End of input: frames still waiting for IMU are reported as skipped.
+  void finish();
+
+  bool pop_result(FrameResult& out);
+  // Notable events since the last call (IMU gaps, time jumps, re-initialisations).
+  std::vector<std::string> take_events();
+
+  bool initialized() const { return initialized_; }
+  const esikf::State& state() const { return state_; }
+  const lidar::VoxelMap& map() const { return *map_; }
+  // Counts of dropped inputs by reason.
+  const std::map<std::string, size_t>& drops() const { return drops_; }
+
+ private:
+  void process_ready_scans();
+  void process_scan(const LidarScan& scan);
+  // Propagates to t over the buffered IMU samples, recording the motion for undistortion.
+  void propagate_to(Time t, std::vector<lidar::MotionSample>* motion);
+  void drop(const std::string& reason);
+  void emit_skipped(const LidarScan& scan, const std::string& reason);
+  void relocalise(const std::string& reason);
+
+  EstimatorOptions options_;
+  esikf::ProcessNoise noise_;
+  Eigen::Isometry3d imu_T_lidar_;
+  esikf::ImuInitializer initializer_;
+  std::unique_ptr<lidar::VoxelMap> map_;
+  lidar::DegeneracyMonitor degeneracy_;
+
+  bool initialized_ = false;
+  bool map_started_ = false;
+  esikf::State state_;
+  esikf::Covariance covariance_ = esikf::Covariance::Identity();
+  ImuSample last_imu_;  // the IMU sample at state_.t (interpolated at scan ends)
+  bool have_last_imu_ = false;
+  Time newest_imu_t_;
+  bool have_imu_ = false;
+  Time last_scan_end_;
+  bool have_scan_ = false;
+  Time last_sliding_;
+
+  std::deque<ImuSample> imu_buffer_;  // samples after state_.t
+  std::deque<LidarScan> scans_;       // waiting for IMU to cover their end
+  std::deque<FrameResult> results_;
+  std::vector<std::string> events_;
+  std::map<std::string, size_t> drops_;
+};
+
+}  // namespace livgo

@@ -1,0 +1,85 @@
+#include "estimator/lidar/point_to_plane.hpp"
+
+#include <algorithm>
+
+#include "core/lie.hpp"
+
+namespace livgo::lidar {
+
+using esikf::idx::pos;
+using esikf::idx::rot;
+
+void LidarNoiseOptions::bind(ConfigSection& s) {
+  s.field("range_sigma_m", range_sigma_m, "LiDAR range noise, m");
+  s.field("bearing_sigma_rad", bearing_sigma_rad, "LiDAR bearing noise, rad");
+  s.field("min_variance_m2", min_variance_m2, "floor of a point-to-plane residual variance");
+}
+
+std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vector3d>& lidar_points,
+                                                   const Eigen::Matrix3d& imu_R_lidar,
+                                                   const LidarNoiseOptions& options) {
+  std::vector<Eigen::Matrix3d> out;
+  out.reserve(lidar_points.size());
+  for (const auto& p : lidar_points) {
+    const Eigen::Matrix3d c =
+        lidar_point_covariance(p, options.range_sigma_m, options.bearing_sigma_rad);
+    out.push_back(imu_R_lidar * c * imu_R_lidar.transpose());
+  }
+  return out;
+}
+
+PointToPlaneModel::PointToPlaneModel(const VoxelMap& map,
+                                     const std::vector<Eigen::Vector3d>& points_imu,
+                                     const std::vector<Eigen::Matrix3d>& cov_imu,
+                                     const esikf::Covariance& prior,
+                                     const LidarNoiseOptions& options)
+    : map_(map),
+      points_(points_imu),
+      covariances_(cov_imu),
+      prior_rot_cov_(prior.block<3, 3>(rot, rot)),
+      prior_pos_cov_(prior.block<3, 3>(pos, pos)),
+      options_(options) {}
+
+void PointToPlaneModel::associate(const esikf::State& x) {
+  matches_.clear();
+  matches_.reserve(points_.size());
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const Eigen::Vector3d& p = points_[i];
+    const Eigen::Vector3d world = x.R * p + x.p;
+    // The gate sees the point's uncertainty in G, pose uncertainty included.
+    const Eigen::Matrix3d Rp_hat = x.R * hat(p);
+    const Eigen::Matrix3d cov = x.R * covariances_[i] * x.R.transpose() +
+                                Rp_hat * prior_rot_cov_ * Rp_hat.transpose() + prior_pos_cov_;
+    const auto plane = map_.match(world, cov);
+    if (!plane) continue;
+    matches_.push_back(Match{i, plane->normal, plane->center, plane->covariance});
+  }
+}
+
+bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
+                                  esikf::Linearization& out) {
+  if (reassociate || matches_.empty()) associate(x);
+  const int m = static_cast<int>(matches_.size());
+  if (m == 0) return false;
+  out.columns = {rot, rot + 1, rot + 2, pos, pos + 1, pos + 2};
+  out.residual.resize(m);
+  out.jacobian.resize(m, 6);
+  out.variance.resize(m);
+  for (int k = 0; k < m; ++k) {
+    const Match& match = matches_[k];
+    const Eigen::Vector3d& p = points_[match.point];
+    const Eigen::Vector3d world = x.R * p + x.p;
+    const Eigen::Vector3d& n = match.normal;
+    out.residual[k] = -n.dot(world - match.center);
+    out.jacobian.block<1, 3>(k, 0) = -n.transpose() * x.R * hat(p);
+    out.jacobian.block<1, 3>(k, 3) = n.transpose();
+    Eigen::Matrix<double, 1, 6> J_plane;
+    J_plane << (world - match.center).transpose(), -n.transpose();
+    const double var = (J_plane * match.plane_covariance * J_plane.transpose())(0, 0) +
+                       n.dot(x.R * covariances_[match.point] * x.R.transpose() * n);
+    out.variance[k] = std::max(var, options_.min_variance_m2);
+  }
+  return true;
+}
+
+}  // namespace livgo::lidar

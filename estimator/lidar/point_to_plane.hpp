@@ -1,0 +1,59 @@
+#pragma once
+// The LiDAR measurement model of the iterated update: each undistorted point, moved into G by
+// the current iterate, against the VoxelMap plane it falls on (paper eq. for r_L).
+//   h_j(x) = n_j^T (R p_j + t - q_j),  residual r_j = 0 - h_j
+//   dh/d(dtheta) = -n^T R hat(p_j),  dh/d(dp) = n^T
+//   var_j = J_plane C_plane J_plane^T + n^T R C_j R^T n,  J_plane = [(R p_j + t - q)^T, -n^T]
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/config.hpp"
+#include "estimator/esikf/iterated_update.hpp"
+#include "estimator/lidar/voxel_map.hpp"
+
+namespace livgo::lidar {
+
+// YAML section `lidar_noise`.
+struct LidarNoiseOptions {
+  double range_sigma_m = 0.02;         // along the ray (FAST-LIVO2 Avia: ranging_cov 0.04)
+  double bearing_sigma_rad = 0.0017;   // across it (0.1 deg)
+  double min_variance_m2 = 1e-6;       // floor of a residual's variance
+  void bind(ConfigSection& s);
+};
+
+class PointToPlaneModel : public esikf::MeasurementModel {
+ public:
+  // points_imu: undistorted points in the IMU frame at scan end, cov_imu their covariance in
+  // that frame. The prior covariance widens the matching gate by the pose uncertainty.
+  PointToPlaneModel(const VoxelMap& map, const std::vector<Eigen::Vector3d>& points_imu,
+                    const std::vector<Eigen::Matrix3d>& cov_imu, const esikf::Covariance& prior,
+                    const LidarNoiseOptions& options);
+
+  bool linearize(const esikf::State& x, bool reassociate, esikf::Linearization& out) override;
+
+  size_t matched() const { return matches_.size(); }
+
+ private:
+  struct Match {
+    size_t point;
+    Eigen::Vector3d normal;
+    Eigen::Vector3d center;
+    Eigen::Matrix<double, 6, 6> plane_covariance;
+  };
+  void associate(const esikf::State& x);
+
+  const VoxelMap& map_;
+  const std::vector<Eigen::Vector3d>& points_;
+  const std::vector<Eigen::Matrix3d>& covariances_;
+  Eigen::Matrix3d prior_rot_cov_, prior_pos_cov_;
+  LidarNoiseOptions options_;
+  std::vector<Match> matches_;
+};
+
+// Point covariance of every point, in the IMU frame: range/bearing noise in the LiDAR frame
+// rotated by the extrinsic rotation.
+std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vector3d>& lidar_points,
+                                                   const Eigen::Matrix3d& imu_R_lidar,
+                                                   const LidarNoiseOptions& options);
+
+}  // namespace livgo::lidar

@@ -1,0 +1,134 @@
+#pragma once
+// Probabilistic adaptive voxel map (Yuan et al. 2022, "Efficient and Probabilistic Adaptive Voxel
+// Mapping for Accurate Online LiDAR Odometry"; the VoxelMap of FAST-LIVO2).
+//
+// Space is cut into root voxels (cubes of side voxel_size) kept in a hash map. Each root is an
+// octree: a voxel fits a plane to its points with a covariance propagated from the point
+// covariances, and a voxel whose points are not planar splits into 8 children (down to
+// max_layer), so that corners and edges end up as several small planes. Scan points are then
+// matched to the most likely plane for point-to-plane residuals with a known variance.
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "core/config.hpp"
+
+namespace livgo::lidar {
+
+struct VoxelMapOptions {
+  double voxel_size = 0.5;  // root voxel edge, m
+  int max_layer = 2;        // octree levels below the root (0: root only)
+  // Points a voxel needs to fit a plane, per layer (root = index 0); the last entry is reused
+  // for deeper layers.
+  std::vector<int> layer_min_points{5, 5, 5, 5, 5};
+  // A voxel is a plane when the smallest eigenvalue of its point scatter is below this, m^2.
+  double planar_threshold = 0.01;
+  int refit_every = 5;            // refit a plane after this many new points
+  int max_points_per_voxel = 50;  // then the plane is frozen: no refits, new points not stored
+  double map_radius_m = 200.0;    // remove_far_from() drops root voxels farther than this
+  double sigma_gate = 3.0;        // match accepts |distance| < sigma_gate * sqrt(variance)
+
+  // layer_min_points goes through ConfigSection's list of numbers (there is no std::vector<int>
+  // field); values must be whole numbers.
+  void bind(ConfigSection& s);
+};
+
+// A point in the world frame with its 3x3 position covariance (m^2).
+struct MapPoint {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+// The plane a query point was matched to.
+struct PlaneMatch {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   // plane point (mean of the voxel's points)
+  Eigen::Matrix<double, 6, 6> covariance =            // of [normal; center]
+      Eigen::Matrix<double, 6, 6>::Zero();
+  double distance = 0.0;  // signed point-to-plane distance normal.dot(p - center)
+  // Of `distance`: J cov_plane J^T + n^T cov_point n, J = [p - center, -normal]^T (1x6).
+  double variance = 0.0;
+  int layer = 0;  // octree layer of the matched leaf
+};
+
+// Least-squares plane through points with the first-order covariance of [normal; center].
+struct PlaneFit {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // eigenvector of the smallest eigenvalue
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   // mean of the points
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Vector3d eigenvalues = Eigen::Vector3d::Zero();  // of the scatter, ascending
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();     // eigenvectors (columns), same order
+  // False for fewer than 3 points or when the two smallest eigenvalues coincide (a line or a
+  // single point: the normal is undefined and its covariance would divide by zero).
+  bool valid = false;
+};
+
+// The VoxelMap paper's plane fit: scatter A = 1/N sum (p_i - q)(p_i - q)^T, normal = eigenvector
+// of the smallest eigenvalue, covariance sum_i J_i C_i J_i^T by eigenvector perturbation.
+PlaneFit fit_plane(const std::vector<MapPoint>& points);
+
+// Covariance of a LiDAR point (sensor frame) from range noise along the ray and bearing noise
+// across it (FAST-LIVO2 calcBodyCov): range_sigma^2 d d^T + (r bearing_sigma)^2 (I - d d^T),
+// d = p / r. At the sensor origin (no direction) it is range_sigma^2 I.
+Eigen::Matrix3d lidar_point_covariance(const Eigen::Vector3d& p, double range_sigma_m,
+                                       double bearing_sigma_rad);
+
+// Integer coordinates of a root voxel: floor(p / voxel_size).
+struct VoxelKey {
+  long long x = 0;
+  long long y = 0;
+  long long z = 0;
+  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
+struct VoxelKeyHash {
+  std::size_t operator()(const VoxelKey& k) const noexcept;
+};
+
+class VoxelMap {
+ public:
+  // Throws livgo::Error for options that cannot work (non-positive sizes or counts, ...).
+  explicit VoxelMap(VoxelMapOptions options);
+  ~VoxelMap();
+  VoxelMap(VoxelMap&&);
+  VoxelMap& operator=(VoxelMap&&);
+  VoxelMap(const VoxelMap&) = delete;
+  VoxelMap& operator=(const VoxelMap&) = delete;
+
+  // Adds points (world frame). New root voxels are created; voxels whose point count passes
+  // the threshold fit (or refit) their plane; non-planar voxels below max_layer split into 8
+  // children and pass their points down. Points with a non-finite position or covariance (or
+  // beyond the integer key range) are skipped.
+  void insert(const std::vector<MapPoint>& points);
+
+  // Most likely plane for a query point. Searched: the leaf containing p in its own root voxel,
+  // and in each face-neighbouring root voxel whose face p is within a quarter voxel of (up to 3
+  // neighbours; FAST-LIVO2 looks at one such neighbour and only when the own root fails). A
+  // plane qualifies when |distance| < sigma_gate * sqrt(variance) and the projection of p lies
+  // within 3 sigma of the plane's points along both in-plane axes (a1^2/l1 + a2^2/l2 <= 9;
+  // FAST-LIVO2 accepts the disc of radius 3 sqrt(l2), which is the same for round patches but
+  // lets a thin strip of points claim a whole voxel); the highest likelihood
+  // exp(-distance^2 / (2 variance)) / sqrt(variance) wins.
+  std::optional<PlaneMatch> match(const Eigen::Vector3d& position,
+                                  const Eigen::Matrix3d& covariance) const;
+
+  // Sliding map: drops root voxels whose centre is farther than options.map_radius_m from
+  // `position`. Returns how many were dropped.
+  std::size_t remove_far_from(const Eigen::Vector3d& position);
+
+  std::size_t root_voxel_count() const;
+  // The two counts walk every octree (O(voxels)); meant for diagnostics and memory bounds.
+  std::size_t plane_count() const;  // leaves that currently hold a plane
+  std::size_t point_count() const;  // stored points (frozen voxels keep none)
+  const VoxelMapOptions& options() const;
+
+ private:
+  struct Node;
+
+  VoxelMapOptions options_;
+  std::unordered_map<VoxelKey, std::unique_ptr<Node>, VoxelKeyHash> roots_;
+};
+
+}  // namespace livgo::lidar

@@ -1,0 +1,2 @@
+livgo_add_test(esikf_tests SOURCES esikf_test.cpp DEPS livgo_estimator)
+livgo_add_test(lidar_tests SOURCES voxel_map_test.cpp lidar_test.cpp DEPS livgo_estimator)

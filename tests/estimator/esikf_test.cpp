@@ -1,0 +1,345 @@
+// The ESIKF manifold, IMU propagation and the iterated update, with numerical derivatives of
+// every analytic Jacobian (boxminus correction, propagation F).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "core/lie.hpp"
+#include "estimator/esikf/imu_initializer.hpp"
+#include "estimator/esikf/imu_propagation.hpp"
+#include "estimator/esikf/iterated_update.hpp"
+#include "estimator/esikf/state.hpp"
+
+namespace livgo::esikf {
+namespace {
+
+State random_state(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto vec = [&](double s) { return Eigen::Vector3d(n(rng), n(rng), n(rng)) * s; };
+  State x;
+  x.R = so3::exp(vec(1.0));
+  x.p = vec(5.0);
+  x.v = vec(2.0);
+  x.gyro_bias = vec(0.01);
+  x.accel_bias = vec(0.1);
+  x.gravity = so3::exp(vec(0.1)) * Eigen::Vector3d(0, 0, -9.81);
+  x.inverse_exposure = 1.2;
+  x.clock_bias_m << 10.0, -3.0, 5.0, 7.0;
+  x.clock_drift_mps = 0.4;
+  return x;
+}
+
+ErrorVector random_error(std::mt19937& rng, double scale) {
+  std::normal_distribution<double> n(0.0, scale);
+  ErrorVector d;
+  for (int i = 0; i < idx::dim; ++i) d[i] = n(rng);
+  return d;
+}
+
+TEST(EsikfState, BoxplusBoxminusRoundTrip) {
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 50; ++trial) {
+    const State x = random_state(rng);
+    const ErrorVector d = random_error(rng, 0.3);
+    const State y = boxplus(x, d);
+    EXPECT_TRUE(is_valid(y));
+    EXPECT_LT((boxminus(y, x) - d).norm(), 1e-9) << "trial " << trial;
+    EXPECT_LT(boxminus(x, x).norm(), 1e-12);
+    EXPECT_NEAR(y.gravity.norm(), x.gravity.norm(), 1e-9);
+  }
+}
+
+TEST(EsikfState, S2BasisIsOrthonormalTangent) {
+  for (const Eigen::Vector3d& g : {Eigen::Vector3d(0, 0, -9.81), Eigen::Vector3d(9.81, 0, 0),
+                                  Eigen::Vector3d(1, 2, -9)}) {
+    const auto B = s2_basis(g);
+    EXPECT_LT((B.transpose() * B - Eigen::Matrix2d::Identity()).norm(), 1e-12);
+    EXPECT_LT((g.transpose() * B).norm(), 1e-12);
+  }
+}
+
+TEST(EsikfState, BoxminusJacobianMatchesNumerical) {
+  std::mt19937 rng(2);
+  for (int trial = 0; trial < 20; ++trial) {
+    const State x0 = random_state(rng);
+    const State x = boxplus(x0, random_error(rng, 0.2));
+    const Covariance J = boxminus_jacobian(x, x0);
+    Covariance numeric;
+    const double h = 1e-6;
+    for (int j = 0; j < idx::dim; ++j) {
+      ErrorVector e = ErrorVector::Zero();
+      e[j] = h;
+      numeric.col(j) = (boxminus(boxplus(x, e), x0) - boxminus(boxplus(x, -e), x0)) / (2 * h);
+    }
+    EXPECT_LT((J - numeric).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << "\n"
+                                                          << J - numeric;
+  }
+}
+
+TEST(ImuPropagation, TransitionMatchesNumerical) {
+  std::mt19937 rng(3);
+  const ProcessNoise noise;
+  for (int trial = 0; trial < 20; ++trial) {
+    const State x = random_state(rng);
+    const Eigen::Vector3d gyro(0.3, -0.2, 0.5), accel(0.5, 0.2, 9.9);
+    const double dt = 0.005 * (1 + trial % 4);
+    const ImuTransition t = imu_transition(x, gyro, accel, dt, noise);
+    const State y = integrate_imu(x, gyro, accel, dt);
+    Covariance numeric;
+    const double h = 1e-6;
+    for (int j = 0; j < idx::dim; ++j) {
+      ErrorVector e = ErrorVector::Zero();
+      e[j] = h;
+      const State yp = integrate_imu(boxplus(x, e), gyro, accel, dt);
+      const State ym = integrate_imu(boxplus(x, -e), gyro, accel, dt);
+      numeric.col(j) = (boxminus(yp, y) - boxminus(ym, y)) / (2 * h);
+    }
+    EXPECT_LT((t.F - numeric).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial << "\n"
+                                                            << t.F - numeric;
+  }
+}
+
+TEST(ImuPropagation, ProcessNoiseIsSymmetricPositiveSemidefinite) {
+  const State x;
+  const ImuTransition t = imu_transition(x, Eigen::Vector3d(0.1, 0, 0),
+                                         Eigen::Vector3d(0, 0, 9.81), 0.005, ProcessNoise{});
+  EXPECT_LT((t.Q - t.Q.transpose()).norm(), 1e-18);
+  const Eigen::SelfAdjointEigenSolver<Covariance> eig(t.Q);
+  EXPECT_GE(eig.eigenvalues().minCoeff(), -1e-20);
+}
+
+TEST(ImuPropagation, StaticImuStaysPut) {
+  // Specific force exactly opposite gravity, no rotation: 10 s at 200 Hz must not move.
+  State x;
+  Covariance P = Covariance::Identity() * 1e-4;
+  ImuSample a{Time::from_ns(0), Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 9.81)};
+  for (int i = 1; i <= 2000; ++i) {
+    ImuSample b = a;
+    b.t = Time::from_ns(i * 5000000LL);
+    propagate(x, P, a, b, ProcessNoise{});
+    a = b;
+  }
+  EXPECT_LT(x.p.norm(), 1e-9);
+  EXPECT_LT(x.v.norm(), 1e-9);
+  EXPECT_NEAR(diff_seconds(x.t, Time()), 10.0, 1e-9);
+  // Uncertainty grows with time but stays finite.
+  EXPECT_GT(P(idx::pos, idx::pos), 1e-4);
+  EXPECT_TRUE(P.allFinite());
+}
+
+TEST(ImuPropagation, ConstantRotationIntegratesExactly) {
+  State x;
+  x.gravity = Eigen::Vector3d(0, 0, -9.81);
+  const Eigen::Vector3d w(0.0, 0.0, 0.5);
+  State y = x;
+  for (int i = 0; i < 200; ++i) y = integrate_imu(y, w, Eigen::Vector3d(0, 0, 9.81), 0.01);
+  EXPECT_LT((so3::log(y.R) - w * 2.0).norm(), 1e-9);
+}
+
+// A linear measurement of the position: the iterated update must equal the Kalman filter.
+class PositionModel : public MeasurementModel {
+ public:
+  explicit PositionModel(Eigen::Vector3d z, double var) : z_(z), var_(var) {}
+  bool linearize(const State& x, bool, Linearization& out) override {
+    out.columns = {idx::pos, idx::pos + 1, idx::pos + 2};
+    out.residual = z_ - x.p;
+    out.jacobian = Eigen::Matrix3d::Identity();
+    out.variance = Eigen::Vector3d::Constant(var_);
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d z_;
+  double var_;
+};
+
+TEST(IteratedUpdate, LinearPositionMatchesKalman) {
+  State x;
+  x.p = Eigen::Vector3d(1, 2, 3);
+  Covariance P = Covariance::Identity() * 0.5;
+  P(idx::pos, idx::vel) = P(idx::vel, idx::pos) = 0.2;  // correlation moves velocity too
+  const Eigen::Vector3d z(1.5, 1.0, 3.2);
+  PositionModel model(z, 0.25);
+  const State prior = x;
+  const Covariance prior_P = P;
+  const UpdateResult r = iterated_update(x, P, model, IteratedUpdateOptions{});
+  ASSERT_TRUE(r.applied);
+  EXPECT_TRUE(r.converged);
+  // Closed form: K = P H^T (H P H^T + R)^-1.
+  Eigen::Matrix<double, 3, idx::dim> H = Eigen::Matrix<double, 3, idx::dim>::Zero();
+  H.block<3, 3>(0, idx::pos).setIdentity();
+  const Eigen::Matrix3d S = H * prior_P * H.transpose() + 0.25 * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix<double, idx::dim, 3> K = prior_P * H.transpose() * S.inverse();
+  const ErrorVector dx = K * (z - prior.p);
+  EXPECT_LT((x.p - (prior.p + dx.segment<3>(idx::pos))).norm(), 1e-9);
+  EXPECT_LT((x.v - (prior.v + dx.segment<3>(idx::vel))).norm(), 1e-9);
+  const Covariance P_expected = (Covariance::Identity() - K * H) * prior_P;
+  EXPECT_LT((P - P_expected).norm(), 1e-9);
+}
+
+// Many copies of the same measurement exercise the information form; it must agree with the
+// covariance form on the equivalent single measurement of variance var / n.
+class RepeatedPositionModel : public MeasurementModel {
+ public:
+  RepeatedPositionModel(Eigen::Vector3d z, double var, int copies)
+      : z_(z), var_(var), copies_(copies) {}
+  bool linearize(const State& x, bool, Linearization& out) override {
+    out.columns = {idx::pos, idx::pos + 1, idx::pos + 2};
+    out.residual.resize(3 * copies_);
+    out.jacobian.resize(3 * copies_, 3);
+    out.variance = Eigen::VectorXd::Constant(3 * copies_, var_);
+    for (int c = 0; c < copies_; ++c) {
+      out.residual.segment<3>(3 * c) = z_ - x.p;
+      out.jacobian.block<3, 3>(3 * c, 0).setIdentity();
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d z_;
+  double var_;
+  int copies_;
+};
+
+TEST(IteratedUpdate, InformationFormAgreesWithCovarianceForm) {
+  const Eigen::Vector3d z(0.3, -0.2, 0.1);
+  State a, b;
+  Covariance Pa = Covariance::Identity() * 0.1, Pb = Pa;
+  RepeatedPositionModel many(z, 0.5, 20);  // 60 rows > 23: information form
+  PositionModel one(z, 0.5 / 20);          // 3 rows: covariance form
+  iterated_update(a, Pa, many, IteratedUpdateOptions{});
+  iterated_update(b, Pb, one, IteratedUpdateOptions{});
+  EXPECT_LT((a.p - b.p).norm(), 1e-9);
+  EXPECT_LT((Pa - Pb).norm(), 1e-9);
+}
+
+// Ranges from beacons to three points fixed on the body: nonlinear in position and rotation,
+// and (with three non-collinear points) observable in all six pose degrees of freedom.
+class RangeModel : public MeasurementModel {
+ public:
+  RangeModel(std::vector<Eigen::Vector3d> beacons, std::vector<Eigen::Vector3d> offsets,
+             const State& truth)
+      : beacons_(std::move(beacons)), offsets_(std::move(offsets)) {
+    for (const auto& b : beacons_) {
+      for (const auto& o : offsets_) ranges_.push_back((truth.p + truth.R * o - b).norm());
+    }
+  }
+  bool linearize(const State& x, bool, Linearization& out) override {
+    const int m = static_cast<int>(ranges_.size());
+    out.columns = {idx::rot, idx::rot + 1, idx::rot + 2, idx::pos, idx::pos + 1, idx::pos + 2};
+    out.residual.resize(m);
+    out.jacobian.resize(m, 6);
+    out.variance = Eigen::VectorXd::Constant(m, 1e-4);
+    int row = 0;
+    for (const auto& b : beacons_) {
+      for (const auto& o : offsets_) {
+        const Eigen::Vector3d d = x.p + x.R * o - b;
+        const Eigen::RowVector3d u = d.normalized().transpose();
+        out.residual[row] = ranges_[row] - d.norm();
+        out.jacobian.block<1, 3>(row, 0) = -u * x.R * hat(o);
+        out.jacobian.block<1, 3>(row, 3) = u;
+        ++row;
+      }
+    }
+    return true;
+  }
+
+ private:
+  std::vector<Eigen::Vector3d> beacons_;
+  std::vector<Eigen::Vector3d> offsets_;
+  std::vector<double> ranges_;
+};
+
+TEST(IteratedUpdate, NonlinearRangesConvergeToTruth) {
+  State truth;
+  truth.p = Eigen::Vector3d(2, -1, 0.5);
+  truth.R = so3::exp(Eigen::Vector3d(0.1, -0.2, 0.3));
+  std::vector<Eigen::Vector3d> beacons;
+  for (int i = 0; i < 15; ++i) {
+    beacons.emplace_back(10 * std::cos(i * 0.7), 10 * std::sin(i * 1.3), 3 * std::cos(i));
+  }
+  RangeModel model(beacons, {Eigen::Vector3d(1.0, 0.5, 0.2), Eigen::Vector3d(-0.8, 0.6, 0.0),
+                             Eigen::Vector3d(0.1, -0.9, 0.7)},
+                   truth);
+  State x;  // start at identity, 2.3 m and 0.37 rad away
+  Covariance P = Covariance::Identity() * 10.0;
+  IteratedUpdateOptions options;
+  options.max_iterations = 20;
+  const UpdateResult r = iterated_update(x, P, model, options);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT((x.p - truth.p).norm(), 1e-3);
+  EXPECT_LT(so3::log(truth.R.transpose() * x.R).norm(), 1e-3);
+  EXPECT_GT(r.information(idx::pos, idx::pos), 0.0);
+  // The posterior is much tighter than the prior on the pose, untouched elsewhere.
+  EXPECT_LT(P(idx::pos, idx::pos), 1e-3);
+  EXPECT_NEAR(P(idx::accel_bias, idx::accel_bias), 10.0, 1e-9);
+}
+
+class NothingModel : public MeasurementModel {
+ public:
+  bool linearize(const State&, bool, Linearization&) override { return false; }
+};
+
+TEST(IteratedUpdate, ModelWithoutMeasurementsLeavesStateAlone) {
+  State x;
+  x.p = Eigen::Vector3d(1, 1, 1);
+  Covariance P = Covariance::Identity();
+  NothingModel model;
+  const UpdateResult r = iterated_update(x, P, model, IteratedUpdateOptions{});
+  EXPECT_FALSE(r.applied);
+  EXPECT_EQ(x.p, Eigen::Vector3d(1, 1, 1));
+  EXPECT_EQ(P, Covariance::Identity());
+}
+
+TEST(ImuInitializer, StaticStartFindsGravityAndGyroBias) {
+  ImuInitOptions options;
+  ImuInitializer init(options);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n(0.0, 0.01);
+  // Tilted rig: roll 0.2 rad. At rest the accelerometer reads R^T (0, 0, g).
+  const Eigen::Matrix3d R = so3::exp(Eigen::Vector3d(0.2, 0.0, 0.0));
+  const Eigen::Vector3d bg(0.003, -0.002, 0.001);
+  std::optional<ImuInitResult> result;
+  for (int i = 0; i < 400 && !result; ++i) {
+    ImuSample s;
+    s.t = Time::from_ns(i * 5000000LL);
+    s.gyro = bg + Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.1;
+    s.accel = R.transpose() * Eigen::Vector3d(0, 0, 9.81) + Eigen::Vector3d(n(rng), n(rng), n(rng));
+    result = init.add(s);
+  }
+  ASSERT_TRUE(result);
+  EXPECT_TRUE(result->static_start);
+  EXPECT_LT((result->state.gyro_bias - bg).norm(), 2e-4);
+  // The initial attitude turns the measured specific force onto +z.
+  const Eigen::Vector3d f = result->state.R * (R.transpose() * Eigen::Vector3d(0, 0, 9.81));
+  EXPECT_LT((f.normalized() - Eigen::Vector3d::UnitZ()).norm(), 2e-3);
+  EXPECT_TRUE(result->covariance.allFinite());
+}
+
+TEST(ImuInitializer, MovingStartIsDetectedAndWidensVelocity) {
+  ImuInitializer init(ImuInitOptions{});
+  std::optional<ImuInitResult> result;
+  for (int i = 0; i < 400 && !result; ++i) {
+    ImuSample s;
+    s.t = Time::from_ns(i * 5000000LL);
+    s.gyro = Eigen::Vector3d(0.0, 0.0, 0.3 * std::sin(i * 0.05));
+    s.accel = Eigen::Vector3d(2.0 * std::sin(i * 0.1), 0.0, 9.81);
+    result = init.add(s);
+  }
+  ASSERT_TRUE(result);
+  EXPECT_FALSE(result->static_start);
+  EXPECT_GT(result->covariance(idx::vel, idx::vel), 1.0);
+  EXPECT_EQ(result->state.gyro_bias, Eigen::Vector3d::Zero());
+}
+
+TEST(ImuInitializer, IgnoresNonFiniteSamples) {
+  ImuInitializer init(ImuInitOptions{});
+  ImuSample s;
+  s.accel = Eigen::Vector3d(NAN, 0, 9.81);
+  EXPECT_FALSE(init.add(s));
+  EXPECT_EQ(init.sample_count(), 0u);
+}
+
+}  // namespace
+}  // namespace livgo::esikf
