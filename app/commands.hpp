@@ -19,6 +19,10 @@ void register_inspect_command(CLI::App& app);
 // sim
 void register_simulate_command(CLI::App& app);
 
+// pipeline: `livgo map`, `livgo lidar register`
+void register_map_command(CLI::App& app);
+void register_lidar_command(CLI::App& app);
+
 // eval
 void register_eval_command(CLI::App& app);
 void register_eval_suite_command(CLI::App& app);  // after register_eval_command

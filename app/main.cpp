@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
   livgo::cli::register_gnss_summary_command(app);
   livgo::cli::register_inspect_command(app);
   livgo::cli::register_simulate_command(app);
+  livgo::cli::register_map_command(app);
+  livgo::cli::register_lidar_command(app);
   livgo::cli::register_eval_command(app);
   livgo::cli::register_eval_suite_command(app);
 

@@ -7,6 +7,7 @@
 
 #include "core/config.hpp"
 #include "core/rig.hpp"
+#include "pipeline/map_pipeline.hpp"
 
 namespace livgo::cli {
 
@@ -17,13 +18,15 @@ struct LogOptions {
 
 struct ProgramOptions {
   LogOptions log;
-  RigOptions rig;
+  pipeline::MapOptions map;  // rig, estimator stages, stream, outputs
+
+  const RigOptions& rig() const { return map.estimator.rig; }
 
   // Visits (section name, options) for every section.
   template <class Visitor>
   void for_each_section(Visitor&& visit) {
     visit("log", log);
-    visit("rig", rig);
+    map.for_each_section(visit);
   }
 };
 

@@ -50,36 +50,6 @@ void VisualOptions::bind(ConfigSection& s) {
   s.field("enable", enable, "visual photometric update (not in this build yet)");
 }
 
-EstimatorOptions EstimatorOptions::from_config(const Config& config) {
-  EstimatorOptions o;
-  config.read("rig", o.rig);
-  config.read("propagation", o.propagation);
-  config.read("update", o.update);
-  config.read("imu_init", o.imu_init);
-  config.read("lidar", o.lidar);
-  config.read("lidar_noise", o.lidar_noise);
-  config.read("voxel_map", o.voxel_map);
-  config.read("degeneracy", o.degeneracy);
-  config.read("estimator", o.limits);
-  config.read("gnss", o.gnss);
-  config.read("visual", o.visual);
-  return o;
-}
-
-void EstimatorOptions::write(ConfigWriter& w) {
-  w.add("rig", rig);
-  w.add("propagation", propagation);
-  w.add("update", update);
-  w.add("imu_init", imu_init);
-  w.add("lidar", lidar);
-  w.add("lidar_noise", lidar_noise);
-  w.add("voxel_map", voxel_map);
-  w.add("degeneracy", degeneracy);
-  w.add("estimator", limits);
-  w.add("gnss", gnss);
-  w.add("visual", visual);
-}
-
 const char* to_string(FrameStatus status) {
   switch (status) {
     case FrameStatus::ok:
@@ -351,7 +321,9 @@ void Estimator::process_scan(const LidarScan& scan) {
   r.timings.update_ms = ms_since(t0);
 
   t0 = Clock::now();
-  if (r.status == FrameStatus::ok || r.status == FrameStatus::first_frame) {
+  // imu_only frames extend the map too (as FAST-LIVO2 does): without it a map that lost
+  // contact, or the first seconds of one, would never grow planes to match against.
+  if (r.status != FrameStatus::skipped && r.reason.rfind("LiDAR update produced", 0) != 0) {
     std::vector<lidar::MapPoint> world;
     world.reserve(body.size());
     const Eigen::Matrix3d rot_cov = covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot);

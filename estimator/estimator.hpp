@@ -63,9 +63,21 @@ struct EstimatorOptions {
   VisualOptions visual;
   RigOptions rig;
 
-  // Reads every estimator section (and `rig`) of a configuration.
-  static EstimatorOptions from_config(const Config& config);
-  void write(ConfigWriter& writer);
+  // Visits (section name, options) for every section the estimator reads, `rig` included.
+  template <class Visitor>
+  void for_each_section(Visitor&& visit) {
+    visit("rig", rig);
+    visit("propagation", propagation);
+    visit("update", update);
+    visit("imu_init", imu_init);
+    visit("lidar", lidar);
+    visit("lidar_noise", lidar_noise);
+    visit("voxel_map", voxel_map);
+    visit("degeneracy", degeneracy);
+    visit("estimator", limits);
+    visit("gnss", gnss);
+    visit("visual", visual);
+  }
 };
 
 enum class FrameStatus {

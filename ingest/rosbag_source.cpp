@@ -305,6 +305,14 @@ RosbagSource::RosbagSource(const std::string& path, const RosbagSourceOptions& o
 
 RosbagSource::~RosbagSource() = default;
 
+std::optional<std::pair<Time, Time>> RosbagSource::record_span() const {
+  if (!impl_->view) return std::nullopt;
+  const ros::Time begin = impl_->view->getBeginTime();
+  const ros::Time end = impl_->view->getEndTime();
+  const double offset = impl_->options.time.bag_to_gps_s;
+  return std::make_pair(gps_from_bag_stamp(begin, offset), gps_from_bag_stamp(end, offset));
+}
+
 std::optional<SensorMessage> RosbagSource::next() {
   Impl& s = *impl_;
   while (!s.done) {

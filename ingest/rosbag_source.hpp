@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "core/config.hpp"
 #include "core/rig.hpp"
@@ -37,6 +38,11 @@ class RosbagSource : public Source {
 
   std::optional<SensorMessage> next() override;
   const SourceSummary& summary() const override;
+
+  // Record times of the first and last readable message, in GPS time (bag time +
+  // rig.time.bag_to_gps_s), from the bag's index; nullopt when no configured topic is readable.
+  // What progress reporting divides by.
+  std::optional<std::pair<Time, Time>> record_span() const;
 
   // The accelerometer unit applied (the configured one, or the detected one).
   AccelUnit accel_unit() const;

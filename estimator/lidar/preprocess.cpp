@@ -8,7 +8,6 @@
 namespace livgo::lidar {
 
 void PreprocessOptions::bind(ConfigSection& s) {
-  s.field("blind_m", blind_m, "returns closer than this are dropped (rig.lidar.blind_m wins)");
   s.field("max_range_m", max_range_m, "returns farther than this are dropped");
   s.field("point_stride", point_stride, "keep every n-th valid return");
   s.field("downsample_voxel_m", downsample_voxel_m, "voxel edge of the downsample, 0: off");

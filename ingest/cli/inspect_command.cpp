@@ -131,7 +131,7 @@ void register_inspect_command(CLI::App& app) {
     const ProgramOptions options =
         load_program_options(args->config.config_file, args->config.overrides);
     ingest::InspectOptions inspect;
-    inspect.time = options.rig.time;
+    inspect.time = options.rig().time;
     const auto reports = ingest::inspect_files(args->files, inspect);
     if (args->json) {
       std::cout << report_json(reports).dump(2) << "\n";

@@ -1,0 +1,33 @@
+#include "pipeline/map_accumulator.hpp"
+
+#include <cmath>
+
+namespace livgo::pipeline {
+
+MapAccumulator::MapAccumulator(double voxel_m, size_t max_points)
+    : voxel_m_(voxel_m), max_points_(max_points) {}
+
+namespace {
+// 21 bits per axis: +-1 million voxels around the origin, ample for a session's map.
+uint64_t voxel_key(const Eigen::Vector3f& p, double voxel) {
+  auto axis = [voxel](float v) {
+    return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / voxel)) + (1 << 20)) &
+           0x1FFFFF;
+  };
+  return axis(p.x()) | (axis(p.y()) << 21) | (axis(p.z()) << 42);
+}
+}  // namespace
+
+void MapAccumulator::add(const std::vector<Eigen::Vector3f>& points,
+                         const std::vector<float>& intensities) {
+  for (size_t i = 0; i < points.size() && !full(); ++i) {
+    if (!points[i].allFinite()) continue;
+    if (voxel_m_ > 0.0) {
+      if (!occupied_.insert(voxel_key(points[i], voxel_m_)).second) continue;
+    }
+    points_.push_back(points[i]);
+    intensities_.push_back(i < intensities.size() ? intensities[i] : 0.f);
+  }
+}
+
+}  // namespace livgo::pipeline

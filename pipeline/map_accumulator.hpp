@@ -1,0 +1,28 @@
+#pragma once
+// The run's point map for map.ply: undistorted frame points in G, thinned to one point per
+// voxel (the first one seen) so memory follows the mapped volume, not the log length.
+// (The mapping issue's GlobalMap with colour and OctoMap will replace it.)
+#include <Eigen/Core>
+#include <cstdint>
+#include <unordered_set>
+#include <vector>
+
+namespace livgo::pipeline {
+
+class MapAccumulator {
+ public:
+  MapAccumulator(double voxel_m, size_t max_points);
+  void add(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& intensities);
+  const std::vector<Eigen::Vector3f>& points() const { return points_; }
+  const std::vector<float>& intensities() const { return intensities_; }
+  bool full() const { return points_.size() >= max_points_; }
+
+ private:
+  double voxel_m_;
+  size_t max_points_;
+  std::unordered_set<uint64_t> occupied_;
+  std::vector<Eigen::Vector3f> points_;
+  std::vector<float> intensities_;
+};
+
+}  // namespace livgo::pipeline

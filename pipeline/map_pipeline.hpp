@@ -1,0 +1,73 @@
+#pragma once
+// `livgo map` as a library call: a bag (and later RINEX/UBX) through ingest, the estimator and
+// the map accumulator into an output folder that appears only when complete. Progress and
+// cancel from the start; nothing printed, diagnostics through the logger. The service's
+// workers call the same function.
+//
+// Output folder:
+//   trajectory_local.tum  IMU pose in the G frame per LiDAR frame, GPS seconds
+//   map.ply               undistorted points in G, voxel-thinned (map_output.voxel_m)
+//   frames.csv            per frame: time, status, degeneracy, point counts, timings
+//   stats.json            summary: frames by status, timings, drops, events, sources
+//   livgo.yaml            the effective configuration of the run
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/progress.hpp"
+#include "estimator/estimator.hpp"
+#include "ingest/merged_stream.hpp"
+
+namespace livgo::pipeline {
+
+// YAML section `map_output`.
+struct MapOutputOptions {
+  double voxel_m = 0.1;          // map.ply keeps one point per voxel of this edge (0: all points)
+  long long max_points = 50000000;  // cap on map.ply points (memory bound on long logs)
+  void bind(ConfigSection& s);
+};
+
+struct MapOptions {
+  EstimatorOptions estimator;
+  ingest::MergedStreamOptions stream;
+  MapOutputOptions output;
+
+  template <class Visitor>
+  void for_each_section(Visitor&& visit) {
+    estimator.for_each_section(visit);
+    visit("stream", stream);
+    visit("map_output", output);
+  }
+};
+
+struct MapRequest {
+  std::string bag_path;
+  std::string output_dir;
+  bool replace_existing = false;
+  std::optional<double> max_duration_s;  // process only this much log time
+  std::string config_yaml;               // echoed into the output as livgo.yaml
+};
+
+struct TimingSummary {
+  double median_ms = 0.0;
+  double p95_ms = 0.0;
+  double max_ms = 0.0;
+};
+
+struct MapSummary {
+  std::string output_dir;
+  size_t frames = 0, frames_ok = 0, frames_imu_only = 0, frames_skipped = 0;
+  size_t map_points = 0;
+  double log_seconds = 0.0;
+  double path_length_m = 0.0;
+  double wall_seconds = 0.0;
+  TimingSummary frame_timing;  // FrameTimings::total_ms over processed frames
+  double degenerate_fraction = 0.0;
+  std::vector<std::string> events;
+};
+
+MapSummary run_map(const MapRequest& request, MapOptions options, Progress& progress,
+                   const CancelToken& cancel);
+
+}  // namespace livgo::pipeline

@@ -1,0 +1,193 @@
+// LiDAR stages: preprocessing, undistortion, the point-to-plane model (numerical Jacobian),
+// the degeneracy measure and registration on synthetic geometry.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/lie.hpp"
+#include "estimator/lidar/degeneracy.hpp"
+#include "estimator/lidar/point_to_plane.hpp"
+#include "estimator/lidar/preprocess.hpp"
+#include "estimator/lidar/registration.hpp"
+#include "estimator/lidar/undistortion.hpp"
+
+namespace livgo::lidar {
+namespace {
+
+TEST(Preprocess, DropsNaNBlindAndFarAndKeepsTimes) {
+  LidarScan scan;
+  scan.start = Time::from_ns(1000);
+  scan.points.push_back({NAN, 0.f, 0.f, 1.f, 0.01f, 0, 0});
+  scan.points.push_back({0.1f, 0.f, 0.f, 1.f, 0.02f, 0, 0});   // blind
+  scan.points.push_back({500.f, 0.f, 0.f, 1.f, 0.03f, 0, 0});  // too far
+  scan.points.push_back({5.f, 1.f, 0.f, 7.f, 0.05f, 0, 0});
+  scan.points.push_back({5.f, -1.f, 0.f, 8.f, 0.04f, 0, 0});
+  PreprocessOptions o;
+  o.downsample_voxel_m = 0.0;
+  PreprocessStats stats;
+  const auto out = preprocess(scan, o, &stats);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(stats.non_finite, 1u);
+  EXPECT_EQ(stats.out_of_range, 2u);
+  EXPECT_FLOAT_EQ(out[0].time_offset_s, 0.04f);  // sorted by time
+  EXPECT_FLOAT_EQ(out[0].intensity, 8.f);
+}
+
+TEST(Preprocess, AllNaNScanGivesNothing) {
+  LidarScan scan;
+  for (int i = 0; i < 100; ++i) scan.points.push_back({NAN, NAN, NAN, 0.f, 0.f, 0, 0});
+  EXPECT_TRUE(preprocess(scan, PreprocessOptions{}).empty());
+}
+
+TEST(Preprocess, VoxelDownsampleKeepsOneRealPointPerVoxel) {
+  std::vector<ScanPoint> pts;
+  for (int i = 0; i < 10; ++i) pts.push_back({Eigen::Vector3d(0.05 * i, 0.1, 0.1), 0.001 * i, 0.f});
+  pts.push_back({Eigen::Vector3d(3.1, 0.1, 0.1), 0.5, 0.f});
+  const auto out = voxel_downsample(pts, 1.0);
+  ASSERT_EQ(out.size(), 2u);
+  // The kept point of the first voxel is the one nearest its centre (0.5, 0.5, 0.5).
+  EXPECT_NEAR(out[0].position.x(), 0.45, 1e-12);
+  EXPECT_NEAR(out[0].time_offset_s, 0.009, 1e-12);
+}
+
+TEST(Undistortion, MovesPointsToScanEndExactlyForConstantMotion) {
+  const Eigen::Vector3d w(0.0, 0.0, 1.0), v(2.0, 0.5, 0.0);
+  Eigen::Isometry3d imu_T_lidar = Eigen::Isometry3d::Identity();
+  imu_T_lidar.linear() = so3::exp(Eigen::Vector3d(0.0, 0.1, 0.0));
+  imu_T_lidar.translation() = Eigen::Vector3d(0.1, 0.0, -0.05);
+  const Time start = Time::from_ns(0);
+  auto pose = [&](double t) { return std::make_pair(Eigen::Matrix3d(so3::exp(w * t)), Eigen::Vector3d(v * t)); };
+  std::vector<MotionSample> motion;
+  for (int i = 0; i < 20; ++i) {
+    MotionSample m;
+    m.t = Time::from_ns(i * 5000000LL);
+    std::tie(m.R, m.p) = pose(i * 0.005);
+    m.v = v;
+    m.gyro = w;
+    motion.push_back(m);
+  }
+  const double t_end = 0.1;
+  const auto [R_end, p_end] = pose(t_end);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-10, 10);
+  std::vector<ScanPoint> points;
+  std::vector<Eigen::Vector3d> world;
+  for (int i = 0; i < 100; ++i) {
+    const double t = 0.001 * i;
+    const Eigen::Vector3d P(u(rng), u(rng), u(rng));
+    const auto [R, p] = pose(t);
+    const Eigen::Vector3d p_imu = R.transpose() * (P - p);
+    points.push_back({imu_T_lidar.inverse() * p_imu, t, 0.f});
+    world.push_back(P);
+  }
+  const auto out = undistort(points, start, motion, R_end, p_end, imu_T_lidar);
+  ASSERT_EQ(out.size(), points.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    EXPECT_LT((R_end * out[i] + p_end - world[i]).norm(), 1e-9) << i;
+  }
+}
+
+// A map of three perpendicular planes around the origin (a room corner, extended).
+VoxelMap corner_map(double noise, std::mt19937& rng) {
+  VoxelMapOptions o;
+  o.voxel_size = 1.0;
+  VoxelMap map(o);
+  std::normal_distribution<double> n(0.0, noise);
+  std::vector<MapPoint> pts;
+  const Eigen::Matrix3d cov = Eigen::Matrix3d::Identity() * std::max(noise * noise, 1e-6);
+  for (double a = -4.95; a < 5.0; a += 0.1) {
+    for (double b = -4.95; b < 5.0; b += 0.1) {
+      pts.push_back({Eigen::Vector3d(a, b, -2.0 + n(rng)), cov});   // floor
+      pts.push_back({Eigen::Vector3d(5.0 + n(rng), a, b), cov});    // wall x
+      pts.push_back({Eigen::Vector3d(a, 5.0 + n(rng), b), cov});    // wall y
+    }
+  }
+  map.insert(pts);
+  return map;
+}
+
+TEST(PointToPlane, JacobianMatchesNumerical) {
+  std::mt19937 rng(6);
+  const VoxelMap map = corner_map(0.0, rng);
+  std::vector<Eigen::Vector3d> body;
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int i = 0; i < 60; ++i) {
+    body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
+    body.push_back(Eigen::Vector3d(5.0, u(rng), u(rng)));
+    body.push_back(Eigen::Vector3d(u(rng), 5.0, u(rng)));
+  }
+  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  esikf::State x;
+  x.R = so3::exp(Eigen::Vector3d(0.01, -0.01, 0.02));
+  x.p = Eigen::Vector3d(0.03, -0.02, 0.01);
+  PointToPlaneModel model(map, body, cov, esikf::Covariance::Identity() * 1e-4, LidarNoiseOptions{});
+  esikf::Linearization lin;
+  ASSERT_TRUE(model.linearize(x, true, lin));
+  ASSERT_GT(lin.rows(), 100);
+  const double h = 1e-6;
+  for (int c = 0; c < 6; ++c) {
+    esikf::ErrorVector e = esikf::ErrorVector::Zero();
+    e[lin.columns[c]] = h;
+    esikf::Linearization plus, minus;
+    model.linearize(esikf::boxplus(x, e), false, plus);
+    model.linearize(esikf::boxplus(x, -e), false, minus);
+    // residual = z - h(x): dh/dd = -dr/dd.
+    const Eigen::VectorXd numeric = -(plus.residual - minus.residual) / (2 * h);
+    EXPECT_LT((lin.jacobian.col(c) - numeric).cwiseAbs().maxCoeff(), 1e-6) << "column " << c;
+  }
+  EXPECT_TRUE((lin.variance.array() > 0).all());
+}
+
+TEST(Degeneracy, CorridorIsDegenerateAlongItsAxis) {
+  // Normals only along y and z: nothing constrains x.
+  esikf::Covariance info = esikf::Covariance::Zero();
+  info.block<3, 3>(esikf::idx::pos, esikf::idx::pos) = Eigen::Vector3d(1e-3, 5e4, 8e4).asDiagonal();
+  info.block<3, 3>(esikf::idx::rot, esikf::idx::rot) = Eigen::Vector3d(1e5, 2e5, 3e5).asDiagonal();
+  DegeneracyOptions o;
+  o.window_frames = 3;
+  o.threshold = 100.0;
+  DegeneracyMonitor monitor(o);
+  DegeneracyMeasure d = monitor.add(info);
+  EXPECT_NEAR(d.lambda_min_position, 1e-3, 1e-9);
+  EXPECT_NEAR(d.lambda_min_rotation, 1e5, 1e-6);
+  EXPECT_TRUE(d.degenerate);
+  // A structured scene: smoothing needs the window to fill before it switches.
+  info.block<3, 3>(esikf::idx::pos, esikf::idx::pos) = Eigen::Vector3d(3e4, 5e4, 8e4).asDiagonal();
+  d = monitor.add(info);
+  EXPECT_NEAR(d.smoothed_position, 1.5e4, 1e-2);
+  EXPECT_FALSE(d.degenerate);
+}
+
+TEST(Registration, RecoversKnownOffsetOnSyntheticRoom) {
+  // A box room with a pillar; the source is the same geometry seen from a moved sensor.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 0.005);
+  std::vector<Eigen::Vector3d> target;
+  for (double a = -9.9; a < 10.0; a += 0.1) {
+    for (double b = -2.9; b < 3.0; b += 0.1) {
+      target.push_back(Eigen::Vector3d(a, -6.0 + n(rng), b));
+      target.push_back(Eigen::Vector3d(a, 8.0 + n(rng), b));
+      target.push_back(Eigen::Vector3d(-10.0 + n(rng), a * 0.7, b));
+      target.push_back(Eigen::Vector3d(10.0 + n(rng), a * 0.7, b));
+      target.push_back(Eigen::Vector3d(a, b * 2.3, -3.0 + n(rng)));
+      target.push_back(Eigen::Vector3d(2.0 + n(rng), 1.0 + a * 0.05, b));
+    }
+  }
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();  // target_T_source
+  truth.linear() = so3::exp(Eigen::Vector3d(0.005, -0.004, 0.02));
+  truth.translation() = Eigen::Vector3d(0.4, -0.2, 0.05);
+  std::vector<Eigen::Vector3d> source;
+  for (size_t i = 0; i < target.size(); i += 2) source.push_back(truth.inverse() * target[i]);
+  const RegistrationResult r = register_scan(source, target, Eigen::Isometry3d::Identity(),
+                                             RegistrationOptions{}, VoxelMapOptions{},
+                                             LidarNoiseOptions{});
+  const Eigen::Isometry3d err = truth.inverse() * r.target_T_source;
+  EXPECT_LT(err.translation().norm(), 0.01);
+  EXPECT_LT(so3::log(err.linear()).norm(), 1e-3);
+  EXPECT_GT(r.matched, source.size() / 4);
+  EXPECT_LT(r.rms_m, 0.02);
+}
+
+}  // namespace
+}  // namespace livgo::lidar
