@@ -5,4 +5,4 @@ livgo_add_library(livgo_estimator
           lidar/preprocess.cpp lidar/undistortion.cpp lidar/voxel_map.cpp
           lidar/point_to_plane.cpp lidar/degeneracy.cpp lidar/registration.cpp
           estimator.cpp
-  DEPS livgo_core)
+  DEPS livgo_core Threads::Threads)

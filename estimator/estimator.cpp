@@ -244,11 +244,8 @@ void Estimator::process_scan(const LidarScan& scan) {
   r.points_raw = scan.points.size();
 
   auto t0 = Clock::now();
-  lidar::PreprocessOptions full = options_.lidar;
-  full.downsample_voxel_m = 0.0;
-  full.point_stride = 1;
-  const std::vector<lidar::ScanPoint> valid = lidar::preprocess(scan, full);
-  const std::vector<lidar::ScanPoint> used = lidar::preprocess(scan, options_.lidar);
+  const std::vector<lidar::ScanPoint> valid = lidar::valid_points(scan, options_.lidar);
+  const std::vector<lidar::ScanPoint> used = lidar::select_points(valid, options_.lidar);
   r.timings.preprocess_ms = ms_since(t0);
 
   t0 = Clock::now();
@@ -287,7 +284,7 @@ void Estimator::process_scan(const LidarScan& scan) {
   lidar_points.reserve(used.size());
   for (const auto& p : used) lidar_points.push_back(p.position);
   const std::vector<Eigen::Matrix3d> body_cov =
-      lidar::imu_frame_covariances(lidar_points, imu_T_lidar_.linear(), options_.lidar_noise);
+      lidar::imu_frame_covariances(lidar_points, imu_T_lidar_.linear(), options_.lidar_update);
   r.timings.undistort_ms = ms_since(t0);
 
   t0 = Clock::now();
@@ -296,7 +293,7 @@ void Estimator::process_scan(const LidarScan& scan) {
   } else {
     const esikf::State prior = state_;
     const esikf::Covariance prior_cov = covariance_;
-    lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, options_.lidar_noise);
+    lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, options_.lidar_update);
     const esikf::UpdateResult u = esikf::iterated_update(state_, covariance_, model, options_.update);
     r.points_matched = model.matched();
     r.iterations = u.iterations;

@@ -55,7 +55,7 @@ struct EstimatorOptions {
   esikf::IteratedUpdateOptions update;
   esikf::ImuInitOptions imu_init;
   lidar::PreprocessOptions lidar;
-  lidar::LidarNoiseOptions lidar_noise;
+  lidar::PointToPlaneOptions lidar_update;
   lidar::VoxelMapOptions voxel_map;
   lidar::DegeneracyOptions degeneracy;
   EstimatorLimits limits;
@@ -71,7 +71,7 @@ struct EstimatorOptions {
     visit("update", update);
     visit("imu_init", imu_init);
     visit("lidar", lidar);
-    visit("lidar_noise", lidar_noise);
+    visit("lidar_update", lidar_update);
     visit("voxel_map", voxel_map);
     visit("degeneracy", degeneracy);
     visit("estimator", limits);

@@ -6,4 +6,6 @@ livgo_add_library(livgo_eval
 target_link_libraries(livgo_eval PUBLIC nlohmann_json::nlohmann_json)
 
 # The scenario suite runs the simulator: its own target so livgo_eval stays free of sim/.
-livgo_add_library(livgo_eval_suite SOURCES suite.cpp DEPS livgo_eval livgo_sim livgo_geodesy)
+# It also runs livgo's own pipeline for the estimator rows.
+livgo_add_library(livgo_eval_suite SOURCES suite.cpp suite_lio.cpp
+  DEPS livgo_eval livgo_sim livgo_geodesy livgo_pipeline)

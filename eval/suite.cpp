@@ -25,6 +25,7 @@
 #include "eval/association.hpp"
 #include "eval/metrics.hpp"
 #include "eval/report.hpp"
+#include "eval/suite_runs.hpp"
 #include "sim/simulation.hpp"
 
 namespace livgo::eval {
@@ -255,6 +256,7 @@ void evaluate_run(const RunOutput& out, const LogTruth& truth, const fs::path& w
   se3.align = AlignMode::se3;
   const EvalResult abs = evaluate(reference, out.estimate, none);
   const EvalResult ate = evaluate(reference, out.estimate, se3);
+  r.local_frame = out.local_frame;
   r.enu_horizontal_rmse_m = abs.enu_unaligned.horizontal_rmse_m;
   r.enu_vertical_rmse_m = abs.enu_unaligned.vertical_rmse_m;
   r.enu_rmse_3d_m = abs.enu_unaligned.rmse_3d_m;
@@ -278,9 +280,15 @@ void evaluate_run(const RunOutput& out, const LogTruth& truth, const fs::path& w
   doc["epochs_expected"] = expected;
   doc["epochs_solved"] = out.estimate.poses.size();
   doc["coverage"] = r.coverage;
-  doc["enu_rmse_m"] = {{"horizontal", r.enu_horizontal_rmse_m},
-                       {"vertical", r.enu_vertical_rmse_m},
-                       {"3d", r.enu_rmse_3d_m}};
+  if (out.local_frame) {
+    doc["enu_rmse_m"] = "not applicable (estimate in its own local frame)";
+  } else {
+    doc["enu_rmse_m"] = {{"horizontal", r.enu_horizontal_rmse_m},
+                         {"vertical", r.enu_vertical_rmse_m},
+                         {"3d", r.enu_rmse_3d_m}};
+  }
+  r.figures = out.figures;
+  for (const auto& [name, value] : out.figures) doc["figures"][name] = value;
   doc["ate_se3_rmse_m"] = r.ate_rmse_m;
   doc["ate_se3_rotation_rmse_deg"] =
       r.ate_rotation_rmse_deg ? nlohmann::json(*r.ate_rotation_rmse_deg) : nlohmann::json();
@@ -299,7 +307,8 @@ void evaluate_run(const RunOutput& out, const LogTruth& truth, const fs::path& w
 std::string cell_text(const RunResult& r) {
   switch (r.status) {
     case RunStatus::ok:
-      return fixed(r.enu_rmse_3d_m, 2) + " / " + fixed(r.ate_rmse_m, 2);
+      return (r.local_frame ? std::string("n/a") : fixed(r.enu_rmse_3d_m, 2)) + " / " +
+             fixed(r.ate_rmse_m, 2);
     case RunStatus::skipped:
       return "skipped";
     case RunStatus::failed:
@@ -320,7 +329,7 @@ const std::vector<SuiteConfiguration>& suite_configurations() {
        "GNSS only: RTKLIB rnx2rtkp single-point positioning (antenna positions)",
        run_rtklib_spp},
       // Planned rows: each later issue provides the function.
-      {"lio", "LiDAR-inertial odometry, no GNSS", nullptr},
+      {"lio", "LiDAR-inertial odometry, no GNSS (livgo map, gnss.enable=false)", run_lio},
       {"lio_gnss_norej", "LIO + tightly coupled GNSS, no outlier rejection", nullptr},
       {"lio_gnss_full", "FAST-LIVGO: LIO + GNSS with dual-mode rejection", nullptr},
       {"gnss_filter", "livgo's GNSS-only filter", nullptr},
@@ -621,9 +630,14 @@ SuiteResult run_suite(const SuiteOptions& options, Progress& progress, const Can
                      {"status", to_string(r.status)}};
     if (!r.note.empty()) j["note"] = r.note;
     if (r.status == RunStatus::ok) {
-      j["enu_rmse_m"] = {{"horizontal", r.enu_horizontal_rmse_m},
-                         {"vertical", r.enu_vertical_rmse_m},
-                         {"3d", r.enu_rmse_3d_m}};
+      if (r.local_frame) {
+        j["enu_rmse_m"] = nullptr;
+      } else {
+        j["enu_rmse_m"] = {{"horizontal", r.enu_horizontal_rmse_m},
+                           {"vertical", r.enu_vertical_rmse_m},
+                           {"3d", r.enu_rmse_3d_m}};
+      }
+      for (const auto& [name, value] : r.figures) j["figures"][name] = value;
       j["ate_se3_rmse_m"] = r.ate_rmse_m;
       j["ate_se3_rotation_rmse_deg"] =
           r.ate_rotation_rmse_deg ? nlohmann::json(*r.ate_rotation_rmse_deg) : nlohmann::json();

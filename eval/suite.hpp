@@ -20,6 +20,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -43,9 +44,14 @@ struct RunOutput {
   Trajectory estimate;           // ENU at the log's origin (enu_origin set), GPS time
   EstimatePoint point = EstimatePoint::imu;
   bool position_only = false;    // orientation not estimated: rotation metrics not applicable
+  // In the run's own world frame (LIO's G: gravity-aligned, yaw and origin arbitrary): only the
+  // aligned metrics (ATE/RPE) apply; the ENU cell says n/a.
+  bool local_frame = false;
   std::vector<ModeInterval> modes;  // empty when the run has no Mode A/B timeline
   size_t epochs_expected = 0;    // epochs it could have solved (0: use the estimate's own count)
   std::vector<std::string> notes;
+  // Run-specific figures for eval.json and table.json ("frame_median_ms", ...).
+  std::vector<std::pair<std::string, double>> figures;
 };
 
 // Where a configuration runs.
@@ -104,6 +110,8 @@ struct RunResult {
   double coverage = 0.0;        // epochs with a solution / epochs expected
   size_t matched = 0;
   EstimatePoint point = EstimatePoint::imu;
+  bool local_frame = false;     // ENU figures not meaningful (see RunOutput::local_frame)
+  std::vector<std::pair<std::string, double>> figures;  // RunOutput::figures
   bool plots = false;           // trajectory.png and error.png written
   double wall_s = 0.0;
 };

@@ -1,6 +1,8 @@
 #include "estimator/lidar/point_to_plane.hpp"
 
 #include <algorithm>
+#include <optional>
+#include <thread>
 
 #include "core/lie.hpp"
 
@@ -9,15 +11,16 @@ namespace livgo::lidar {
 using esikf::idx::pos;
 using esikf::idx::rot;
 
-void LidarNoiseOptions::bind(ConfigSection& s) {
+void PointToPlaneOptions::bind(ConfigSection& s) {
   s.field("range_sigma_m", range_sigma_m, "LiDAR range noise, m");
   s.field("bearing_sigma_rad", bearing_sigma_rad, "LiDAR bearing noise, rad");
   s.field("min_variance_m2", min_variance_m2, "floor of a point-to-plane residual variance");
+  s.field("threads", threads, "threads for the plane association");
 }
 
 std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vector3d>& lidar_points,
                                                    const Eigen::Matrix3d& imu_R_lidar,
-                                                   const LidarNoiseOptions& options) {
+                                                   const PointToPlaneOptions& options) {
   std::vector<Eigen::Matrix3d> out;
   out.reserve(lidar_points.size());
   for (const auto& p : lidar_points) {
@@ -32,7 +35,7 @@ PointToPlaneModel::PointToPlaneModel(const VoxelMap& map,
                                      const std::vector<Eigen::Vector3d>& points_imu,
                                      const std::vector<Eigen::Matrix3d>& cov_imu,
                                      const esikf::Covariance& prior,
-                                     const LidarNoiseOptions& options)
+                                     const PointToPlaneOptions& options)
     : map_(map),
       points_(points_imu),
       covariances_(cov_imu),
@@ -41,18 +44,41 @@ PointToPlaneModel::PointToPlaneModel(const VoxelMap& map,
       options_(options) {}
 
 void PointToPlaneModel::associate(const esikf::State& x) {
+  // Each point is matched independently against the (read-only) map: split the points over
+  // threads, each filling its own slots, then compact in point order (deterministic).
+  std::vector<std::optional<Match>> slots(points_.size());
+  auto work = [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3d& p = points_[i];
+      const Eigen::Vector3d world = x.R * p + x.p;
+      // The gate sees the point's uncertainty in G, pose uncertainty included.
+      const Eigen::Matrix3d Rp_hat = x.R * hat(p);
+      const Eigen::Matrix3d cov = x.R * covariances_[i] * x.R.transpose() +
+                                  Rp_hat * prior_rot_cov_ * Rp_hat.transpose() + prior_pos_cov_;
+      if (const auto plane = map_.match(world, cov)) {
+        slots[i] = Match{i, plane->normal, plane->center, plane->covariance};
+      }
+    }
+  };
+  const size_t threads =
+      std::clamp<size_t>(static_cast<size_t>(std::max(1, options_.threads)), 1,
+                         std::max<size_t>(1, points_.size() / 500));
+  if (threads <= 1) {
+    work(0, points_.size());
+  } else {
+    std::vector<std::thread> pool;
+    const size_t chunk = (points_.size() + threads - 1) / threads;
+    for (size_t t = 1; t < threads; ++t) {
+      pool.emplace_back(work, std::min(points_.size(), t * chunk),
+                        std::min(points_.size(), (t + 1) * chunk));
+    }
+    work(0, std::min(points_.size(), chunk));
+    for (auto& th : pool) th.join();
+  }
   matches_.clear();
   matches_.reserve(points_.size());
-  for (size_t i = 0; i < points_.size(); ++i) {
-    const Eigen::Vector3d& p = points_[i];
-    const Eigen::Vector3d world = x.R * p + x.p;
-    // The gate sees the point's uncertainty in G, pose uncertainty included.
-    const Eigen::Matrix3d Rp_hat = x.R * hat(p);
-    const Eigen::Matrix3d cov = x.R * covariances_[i] * x.R.transpose() +
-                                Rp_hat * prior_rot_cov_ * Rp_hat.transpose() + prior_pos_cov_;
-    const auto plane = map_.match(world, cov);
-    if (!plane) continue;
-    matches_.push_back(Match{i, plane->normal, plane->center, plane->covariance});
+  for (auto& slot : slots) {
+    if (slot) matches_.push_back(std::move(*slot));
   }
 }
 

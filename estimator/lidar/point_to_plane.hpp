@@ -13,11 +13,12 @@
 
 namespace livgo::lidar {
 
-// YAML section `lidar_noise`.
-struct LidarNoiseOptions {
+// YAML section `lidar_update`.
+struct PointToPlaneOptions {
   double range_sigma_m = 0.02;         // along the ray (FAST-LIVO2 Avia: ranging_cov 0.04)
   double bearing_sigma_rad = 0.0017;   // across it (0.1 deg)
   double min_variance_m2 = 1e-6;       // floor of a residual's variance
+  int threads = 2;                     // for the plane association (the costly part)
   void bind(ConfigSection& s);
 };
 
@@ -27,7 +28,7 @@ class PointToPlaneModel : public esikf::MeasurementModel {
   // that frame. The prior covariance widens the matching gate by the pose uncertainty.
   PointToPlaneModel(const VoxelMap& map, const std::vector<Eigen::Vector3d>& points_imu,
                     const std::vector<Eigen::Matrix3d>& cov_imu, const esikf::Covariance& prior,
-                    const LidarNoiseOptions& options);
+                    const PointToPlaneOptions& options);
 
   bool linearize(const esikf::State& x, bool reassociate, esikf::Linearization& out) override;
 
@@ -46,7 +47,7 @@ class PointToPlaneModel : public esikf::MeasurementModel {
   const std::vector<Eigen::Vector3d>& points_;
   const std::vector<Eigen::Matrix3d>& covariances_;
   Eigen::Matrix3d prior_rot_cov_, prior_pos_cov_;
-  LidarNoiseOptions options_;
+  PointToPlaneOptions options_;
   std::vector<Match> matches_;
 };
 
@@ -54,6 +55,6 @@ class PointToPlaneModel : public esikf::MeasurementModel {
 // rotated by the extrinsic rotation.
 std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vector3d>& lidar_points,
                                                    const Eigen::Matrix3d& imu_R_lidar,
-                                                   const LidarNoiseOptions& options);
+                                                   const PointToPlaneOptions& options);
 
 }  // namespace livgo::lidar

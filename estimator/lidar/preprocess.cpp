@@ -50,16 +50,15 @@ std::vector<ScanPoint> voxel_downsample(const std::vector<ScanPoint>& points, do
   return out;
 }
 
-std::vector<ScanPoint> preprocess(const LidarScan& scan, const PreprocessOptions& options,
-                                  PreprocessStats* stats) {
+std::vector<ScanPoint> valid_points(const LidarScan& scan, const PreprocessOptions& options,
+                                    PreprocessStats* stats) {
   PreprocessStats s;
   s.input = scan.points.size();
   const double blind2 = options.blind_m * options.blind_m;
   const double max2 = options.max_range_m * options.max_range_m;
-  const int stride = std::max(1, options.point_stride);
   std::vector<ScanPoint> valid;
-  valid.reserve(scan.points.size() / stride + 1);
-  size_t valid_count = 0;
+  valid.reserve(scan.points.size());
+  bool sorted = true;
   for (const LidarPoint& p : scan.points) {
     const Eigen::Vector3d v(p.x, p.y, p.z);
     if (!v.allFinite() || !std::isfinite(p.time_offset) || p.time_offset < 0.f) {
@@ -71,15 +70,38 @@ std::vector<ScanPoint> preprocess(const LidarScan& scan, const PreprocessOptions
       ++s.out_of_range;
       continue;
     }
-    if (valid_count++ % stride != 0) continue;
+    sorted = sorted && (valid.empty() || valid.back().time_offset_s <= p.time_offset);
     valid.push_back(ScanPoint{v, static_cast<double>(p.time_offset), p.intensity});
   }
-  std::vector<ScanPoint> out = voxel_downsample(valid, options.downsample_voxel_m);
-  std::stable_sort(out.begin(), out.end(), [](const ScanPoint& a, const ScanPoint& b) {
-    return a.time_offset_s < b.time_offset_s;
-  });
-  s.kept = out.size();
+  // Most drivers already deliver returns in time order; sort only when they do not.
+  if (!sorted) {
+    std::stable_sort(valid.begin(), valid.end(), [](const ScanPoint& a, const ScanPoint& b) {
+      return a.time_offset_s < b.time_offset_s;
+    });
+  }
+  s.kept = valid.size();
   if (stats) *stats = s;
+  return valid;
+}
+
+std::vector<ScanPoint> select_points(const std::vector<ScanPoint>& valid,
+                                     const PreprocessOptions& options) {
+  const size_t stride = static_cast<size_t>(std::max(1, options.point_stride));
+  std::vector<ScanPoint> strided;
+  const std::vector<ScanPoint>* input = &valid;
+  if (stride > 1) {
+    strided.reserve(valid.size() / stride + 1);
+    for (size_t i = 0; i < valid.size(); i += stride) strided.push_back(valid[i]);
+    input = &strided;
+  }
+  // voxel_downsample keeps input order, so the result stays time-sorted.
+  return voxel_downsample(*input, options.downsample_voxel_m);
+}
+
+std::vector<ScanPoint> preprocess(const LidarScan& scan, const PreprocessOptions& options,
+                                  PreprocessStats* stats) {
+  std::vector<ScanPoint> out = select_points(valid_points(scan, options, stats), options);
+  if (stats) stats->kept = out.size();
   return out;
 }
 

@@ -35,7 +35,13 @@ struct PreprocessStats {
   size_t kept = 0;          // after stride and downsampling
 };
 
-// Points are returned sorted by time offset.
+// Every valid return (finite, within the range limits), sorted by time offset.
+std::vector<ScanPoint> valid_points(const LidarScan& scan, const PreprocessOptions& options,
+                                    PreprocessStats* stats = nullptr);
+// The update's subset of valid points: every n-th, then voxel-downsampled; time order kept.
+std::vector<ScanPoint> select_points(const std::vector<ScanPoint>& valid,
+                                     const PreprocessOptions& options);
+// valid_points then select_points.
 std::vector<ScanPoint> preprocess(const LidarScan& scan, const PreprocessOptions& options,
                                   PreprocessStats* stats = nullptr);
 

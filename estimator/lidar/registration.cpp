@@ -40,7 +40,7 @@ RegistrationResult register_scan(const std::vector<Eigen::Vector3d>& source,
                                  const Eigen::Isometry3d& initial_target_T_source,
                                  const RegistrationOptions& options,
                                  const VoxelMapOptions& map_options,
-                                 const LidarNoiseOptions& noise) {
+                                 const PointToPlaneOptions& noise) {
   RegistrationResult result;
   VoxelMap map(map_options);
   {

@@ -13,7 +13,7 @@
 
 namespace livgo::lidar {
 
-// YAML section `registration` (map and noise come from `voxel_map` and `lidar_noise`).
+// YAML section `registration` (map and noise come from `voxel_map` and `lidar_update`).
 struct RegistrationOptions {
   double downsample_voxel_m = 0.2;  // of the source, before matching
   int max_rounds = 30;              // updates, each re-associating from the current estimate
@@ -47,6 +47,6 @@ RegistrationResult register_scan(const std::vector<Eigen::Vector3d>& source,
                                  const Eigen::Isometry3d& initial_target_T_source,
                                  const RegistrationOptions& options,
                                  const VoxelMapOptions& map_options,
-                                 const LidarNoiseOptions& noise);
+                                 const PointToPlaneOptions& noise);
 
 }  // namespace livgo::lidar

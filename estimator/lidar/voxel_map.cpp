@@ -40,6 +40,8 @@ void validate(const VoxelMapOptions& o) {
   require(!o.layer_min_points.empty(), "layer_min_points must not be empty");
   for (const int n : o.layer_min_points) require(n >= 1, "layer_min_points must be >= 1");
   require(o.planar_threshold >= 0.0, "planar_threshold must be >= 0");
+  require(o.min_spread_ratio >= 0.0 && o.min_spread_ratio <= 1.0,
+          "min_spread_ratio must be in [0, 1]");
   require(o.refit_every >= 1, "refit_every must be >= 1");
   require(o.max_points_per_voxel >= 1, "max_points_per_voxel must be >= 1");
   require(!(o.map_radius_m <= 0.0) && !std::isnan(o.map_radius_m), "map_radius_m must be > 0");
@@ -115,6 +117,8 @@ void VoxelMapOptions::bind(ConfigSection& s) {
   if (s.reading()) layer_min_points = to_counts(min_points);
   s.field("planar_threshold", planar_threshold,
           "plane when the smallest scatter eigenvalue is below this, m^2");
+  s.field("min_spread_ratio", min_spread_ratio,
+          "a plane needs middle/largest eigenvalue at least this (rejects single scan rings)");
   s.field("refit_every", refit_every, "refit a plane after this many new points");
   s.field("max_points_per_voxel", max_points_per_voxel,
           "after this many points a voxel's plane is frozen and new points are dropped");
@@ -249,13 +253,15 @@ struct VoxelMap::Node {
     fitted = true;
     new_points = 0;
     PlaneFit f = fit_plane(points);
-    if (f.valid && f.eigenvalues(0) < o.planar_threshold) {
+    const bool thin = f.valid && f.eigenvalues(0) < o.planar_threshold;
+    if (thin && f.eigenvalues(1) >= o.min_spread_ratio * f.eigenvalues(2)) {
       plane = std::make_unique<PlaneFit>(std::move(f));
       return;
     }
     plane.reset();
-    // A degenerate fit (line, repeated point) would not improve by splitting; wait for more.
-    if (f.valid && layer < o.max_layer) split(o);
+    // Splitting helps only a thick (non-planar) voxel. A degenerate fit (line, repeated
+    // point) or a thin line of points (one scan ring) waits for more points instead.
+    if (f.valid && !thin && layer < o.max_layer) split(o);
   }
 
   void split(const VoxelMapOptions& o) {

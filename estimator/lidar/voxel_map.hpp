@@ -25,6 +25,11 @@ struct VoxelMapOptions {
   std::vector<int> layer_min_points{5, 5, 5, 5, 5};
   // A voxel is a plane when the smallest eigenvalue of its point scatter is below this, m^2.
   double planar_threshold = 0.01;
+  // A plane also needs a two-dimensional spread: middle over largest eigenvalue at least
+  // this. Points of one scan ring (spinning LiDARs) form a line in a voxel; a "plane" through
+  // it has an arbitrary tilt, and the next scan's ring at the same sensor angles matches it
+  // best when the sensor has not moved, biasing odometry towards standing still.
+  double min_spread_ratio = 0.1;
   int refit_every = 5;            // refit a plane after this many new points
   int max_points_per_voxel = 50;  // then the plane is frozen: no refits, new points not stored
   double map_radius_m = 200.0;    // remove_far_from() drops root voxels farther than this

@@ -63,11 +63,11 @@ Eigen::Isometry3d parse_init(const std::string& text) {
 struct RegistrationConfig {
   lidar::RegistrationOptions registration;
   lidar::VoxelMapOptions voxel_map;
-  lidar::LidarNoiseOptions noise;
+  lidar::PointToPlaneOptions noise;
 };
 
 RegistrationConfig load_registration_config(const ConfigArgs& args) {
-  // The same file as `livgo map` (voxel_map, lidar_noise) plus a `registration` section.
+  // The same file as `livgo map` (voxel_map, lidar_update) plus a `registration` section.
   Config config = args.config_file.empty() ? Config() : Config::load_file(args.config_file);
   for (const auto& assignment : args.overrides) config.apply_override(assignment);
   RegistrationConfig out;
@@ -76,7 +76,7 @@ RegistrationConfig load_registration_config(const ConfigArgs& args) {
   config.read("registration", out.registration);
   config.check_all_sections_read();
   out.voxel_map = all.map.estimator.voxel_map;
-  out.noise = all.map.estimator.lidar_noise;
+  out.noise = all.map.estimator.lidar_update;
   return out;
 }
 

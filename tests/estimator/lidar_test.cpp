@@ -121,7 +121,7 @@ TEST(PointToPlane, JacobianMatchesNumerical) {
   esikf::State x;
   x.R = so3::exp(Eigen::Vector3d(0.01, -0.01, 0.02));
   x.p = Eigen::Vector3d(0.03, -0.02, 0.01);
-  PointToPlaneModel model(map, body, cov, esikf::Covariance::Identity() * 1e-4, LidarNoiseOptions{});
+  PointToPlaneModel model(map, body, cov, esikf::Covariance::Identity() * 1e-4, PointToPlaneOptions{});
   esikf::Linearization lin;
   ASSERT_TRUE(model.linearize(x, true, lin));
   ASSERT_GT(lin.rows(), 100);
@@ -181,7 +181,7 @@ TEST(Registration, RecoversKnownOffsetOnSyntheticRoom) {
   for (size_t i = 0; i < target.size(); i += 2) source.push_back(truth.inverse() * target[i]);
   const RegistrationResult r = register_scan(source, target, Eigen::Isometry3d::Identity(),
                                              RegistrationOptions{}, VoxelMapOptions{},
-                                             LidarNoiseOptions{});
+                                             PointToPlaneOptions{});
   const Eigen::Isometry3d err = truth.inverse() * r.target_T_source;
   EXPECT_LT(err.translation().norm(), 0.01);
   EXPECT_LT(so3::log(err.linear()).norm(), 1e-3);

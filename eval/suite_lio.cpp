@@ -1,0 +1,154 @@
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/config.hpp"
+#include "eval/suite_runs.hpp"
+#include "pipeline/map_pipeline.hpp"
+
+namespace livgo::eval {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TimelineEvent {
+  std::string name;
+  double start_s = 0.0, end_s = 0.0;
+};
+
+struct ScenarioTruth {
+  double start_gpst_s = 0.0;
+  double gnss_time_offset_s = 0.0;
+  std::vector<TimelineEvent> timeline;
+};
+
+ScenarioTruth read_scenario_truth(const fs::path& path) {
+  ScenarioTruth t;
+  try {
+    const YAML::Node root = YAML::LoadFile(path.string());
+    t.start_gpst_s = root["truth"]["start_gpst_s"].as<double>();
+    t.gnss_time_offset_s = root["truth"]["gnss_time_offset_s"].as<double>();
+    for (const auto& e : root["timeline"]) {
+      t.timeline.push_back(
+          {e["event"].as<std::string>(), e["start_s"].as<double>(), e["end_s"].as<double>()});
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(path.string(), e.what());
+  }
+  return t;
+}
+
+struct FrameRow {
+  double t_s = 0.0;  // scenario seconds (GPS time of the truth)
+  bool ok = false;
+  bool degenerate = false;
+  double total_ms = 0.0;
+};
+
+// frames.csv of livgo map (see pipeline/map_pipeline.hpp).
+std::vector<FrameRow> read_frames(const fs::path& path, double shift_s, double start_gpst_s) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "cannot read");
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<FrameRow> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream s(line);
+    std::string field;
+    while (f.size() < 16 && std::getline(s, field, ',')) f.push_back(field);
+    if (f.size() < 16) throw InputError(path.string(), "short row: " + line);
+    FrameRow r;
+    r.t_s = std::stod(f[0]) + shift_s - start_gpst_s;
+    r.ok = f[1] == "ok";
+    r.degenerate = f[9] == "1";
+    r.total_ms = std::stod(f[15]);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+bool inside(const std::vector<TimelineEvent>& timeline, const std::string& name, double t) {
+  for (const auto& e : timeline) {
+    if (e.name == name && t >= e.start_s && t <= e.end_s) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+RunOutput run_lio(const RunContext& ctx) {
+  const fs::path log(ctx.log_dir);
+  const fs::path work(ctx.work_dir);
+  Config config = Config::load_file((log / "livgo.yaml").string());
+  config.ignore_section("log");
+  pipeline::MapOptions options;
+  options.for_each_section([&](const char* name, auto& section) { config.read(name, section); });
+  config.check_all_sections_read();
+  options.estimator.gnss.enable = false;
+  options.estimator.visual.enable = false;
+
+  pipeline::MapRequest request;
+  request.bag_path = (log / "log.bag").string();
+  request.output_dir = (work / "map").string();
+  Progress progress;
+  static const CancelToken never;
+  const pipeline::MapSummary summary =
+      pipeline::run_map(request, options, progress, ctx.cancel ? *ctx.cancel : never);
+
+  const ScenarioTruth truth = read_scenario_truth(log / "scenario.yaml");
+  RunOutput out;
+  out.estimate = read_tum((work / "map" / "trajectory_local.tum").string());
+  const double shift = truth.gnss_time_offset_s;
+  for (auto& p : out.estimate.poses) p.time = p.time.add_seconds(shift);
+  out.local_frame = true;
+  out.notes.push_back("LIO only; times moved from the recorder clock to GPS by the true offset " +
+                      std::to_string(shift) + " s");
+
+  const std::vector<FrameRow> frames =
+      read_frames(work / "map" / "frames.csv", shift, truth.start_gpst_s);
+  // Mode timeline (A: LiDAR well constrained, B: degenerate) over the frames with an update.
+  for (const auto& f : frames) {
+    if (!f.ok) continue;
+    const std::string mode = f.degenerate ? "B" : "A";
+    if (!out.modes.empty() && out.modes.back().mode == mode) {
+      out.modes.back().end_s = f.t_s;
+    } else {
+      out.modes.push_back({f.t_s, f.t_s, mode});
+    }
+  }
+  auto fraction = [&](auto&& in_set) {
+    size_t n = 0, degenerate = 0;
+    for (const auto& f : frames) {
+      if (!f.ok || !in_set(f.t_s)) continue;
+      ++n;
+      degenerate += f.degenerate ? 1 : 0;
+    }
+    return n ? static_cast<double>(degenerate) / n : -1.0;
+  };
+  out.figures.emplace_back("degenerate_fraction", fraction([](double) { return true; }));
+  for (const char* region : {"corridor", "trees", "canyon"}) {
+    const double f = fraction([&](double t) { return inside(truth.timeline, region, t); });
+    if (f >= 0) out.figures.emplace_back(std::string("degenerate_fraction_") + region, f);
+  }
+  bool has_corridor = false;
+  for (const auto& e : truth.timeline) has_corridor |= e.name == "corridor";
+  if (has_corridor) {
+    out.figures.emplace_back("degenerate_fraction_outside_corridor", fraction([&](double t) {
+                               return !inside(truth.timeline, "corridor", t) &&
+                                      !inside(truth.timeline, "static", t);
+                             }));
+  }
+  out.figures.emplace_back("frames", static_cast<double>(summary.frames));
+  out.figures.emplace_back("frames_ok", static_cast<double>(summary.frames_ok));
+  out.figures.emplace_back("frame_median_ms", summary.frame_timing.median_ms);
+  out.figures.emplace_back("frame_p95_ms", summary.frame_timing.p95_ms);
+  out.figures.emplace_back("path_length_m", summary.path_length_m);
+  out.figures.emplace_back("map_points", static_cast<double>(summary.map_points));
+  return out;
+}
+
+}  // namespace livgo::eval
