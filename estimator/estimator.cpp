@@ -41,6 +41,10 @@ void EstimatorLimits::bind(ConfigSection& s) {
   s.field("min_points", min_points, "frames with fewer usable points are skipped");
   s.field("min_matches", min_matches, "fewer plane matches: no LiDAR update");
   s.field("sliding_map_every_s", sliding_map_every_s, "how often far voxels are dropped");
+  s.field("gap_speed_change_mps", gap_speed_change_mps,
+          "speed change allowed across an IMU gap (widens the priors)");
+  s.field("gap_turn_rate_radps", gap_turn_rate_radps,
+          "turn rate allowed across an IMU gap (widens the attitude prior)");
 }
 
 void GnssFusionOptions::bind(ConfigSection& s) {
@@ -107,7 +111,7 @@ void Estimator::feed_imu(const ImuSample& sample) {
   if (have_imu_) {
     const double gap = diff_seconds(sample.t, newest_imu_t_);
     if (gap > options_.limits.max_imu_gap_s) {
-      relocalise("IMU gap of " + format_seconds(gap) + " at " + sample.t.to_iso_gpst());
+      relocalise("IMU gap of " + format_seconds(gap) + " at " + sample.t.to_iso_gpst(), gap);
     }
   }
   newest_imu_t_ = sample.t;
@@ -133,22 +137,28 @@ void Estimator::feed_imu(const ImuSample& sample) {
   process_ready_scans();
 }
 
-void Estimator::relocalise(const std::string& reason) {
-  // The pose before the gap stays the best guess; velocity and pose priors are widened so the
-  // next LiDAR updates re-localise in the existing map. Before initialisation: start over.
+void Estimator::relocalise(const std::string& reason, double gap_s) {
+  // Across a gap the best guess is constant velocity: most rigs keep moving the way they were.
+  // Position, velocity and attitude priors are widened by what the gap could have changed, so
+  // the next LiDAR updates re-localise in the existing map. Before initialisation: start over.
   if (!initialized_) {
     initializer_.reset();
     events_.push_back(reason + ": IMU initialisation restarted");
     return;
   }
-  events_.push_back(reason + ": re-localising (velocity reset, pose prior widened)");
+  events_.push_back(reason + ": re-localising (constant-velocity bridge, priors widened)");
   imu_buffer_.clear();
   have_last_imu_ = false;
-  state_.v.setZero();
-  covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel) =
-      Eigen::Matrix3d::Identity() * std::pow(options_.imu_init.moving_velocity_sigma_mps, 2);
-  covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot) += Eigen::Matrix3d::Identity() * 0.01;
-  covariance_.block<3, 3>(esikf::idx::pos, esikf::idx::pos) += Eigen::Matrix3d::Identity() * 1.0;
+  state_.p += state_.v * gap_s;
+  const double speed_change = options_.limits.gap_speed_change_mps;
+  const double position_sigma = 0.5 + speed_change * gap_s;
+  const double yaw_sigma = std::min(1.0, options_.limits.gap_turn_rate_radps * gap_s);
+  covariance_.block<3, 3>(esikf::idx::pos, esikf::idx::pos) +=
+      Eigen::Matrix3d::Identity() * position_sigma * position_sigma;
+  covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel) +=
+      Eigen::Matrix3d::Identity() * speed_change * speed_change;
+  covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot) +=
+      Eigen::Matrix3d::Identity() * yaw_sigma * yaw_sigma;
   // Scans inside the gap have no IMU to undistort them.
   while (!scans_.empty()) {
     emit_skipped(scans_.front(), "inside an IMU gap");
@@ -257,7 +267,7 @@ void Estimator::process_scan(const LidarScan& scan) {
   if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
     state_ = before;
     covariance_ = before_cov;
-    relocalise("propagation produced an invalid state at " + scan.end().to_iso_gpst());
+    relocalise("propagation produced an invalid state at " + scan.end().to_iso_gpst(), 0.0);
     emit_skipped(scan, "propagation failed");
     return;
   }

@@ -35,6 +35,8 @@ struct EstimatorLimits {
   int min_points = 20;            // fewer usable points: the frame is skipped
   int min_matches = 10;           // fewer plane matches: no LiDAR update (IMU only)
   double sliding_map_every_s = 1.0;  // how often far voxels are dropped
+  double gap_speed_change_mps = 1.0;  // across an IMU gap: how much the speed may change
+  double gap_turn_rate_radps = 0.2;   // and the heading, per second of gap
   void bind(ConfigSection& s);
 };
 
@@ -139,7 +141,7 @@ class Estimator {
   void propagate_to(Time t, std::vector<lidar::MotionSample>* motion);
   void drop(const std::string& reason);
   void emit_skipped(const LidarScan& scan, const std::string& reason);
-  void relocalise(const std::string& reason);
+  void relocalise(const std::string& reason, double gap_s);
 
   EstimatorOptions options_;
   esikf::ProcessNoise noise_;

@@ -17,7 +17,7 @@ struct PreprocessOptions {
   double blind_m = 0.5;        // not a key here: the Estimator takes rig.lidar.blind_m
   double max_range_m = 150.0;
   int point_stride = 1;        // keep every n-th valid return (FAST-LIVO2 point_filter_num)
-  double downsample_voxel_m = 0.2;  // 0 disables downsampling
+  double downsample_voxel_m = 0.4;  // 0 disables downsampling
   void bind(ConfigSection& s);
 };
 

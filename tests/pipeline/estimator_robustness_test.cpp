@@ -1,0 +1,168 @@
+// The estimator on the simulated campus log with broken input spliced in: all-NaN scans, scans
+// entirely inside the blind distance, a multi-second IMU gap, a timestamp jump backwards.
+// Whatever happens it must skip or re-localise with a reason, and never produce a NaN state.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <variant>
+
+#include "core/config.hpp"
+#include "estimator/esikf/state.hpp"
+#include "estimator/estimator.hpp"
+#include "ingest/merged_stream.hpp"
+#include "ingest/rosbag_source.hpp"
+#include "pipeline/map_pipeline.hpp"
+#include "tests/pipeline/lio_test_support.hpp"
+
+namespace livgo {
+namespace {
+
+struct Log {
+  std::vector<ingest::SensorMessage> messages;  // IMU and LiDAR only, in stream order
+  EstimatorOptions options;
+};
+
+const Log& campus_log() {
+  static const Log log = [] {
+    Log l;
+    const std::string dir = test::lio_log_dir();
+    Config config = Config::load_file(dir + "/livgo.yaml");
+    pipeline::MapOptions all;
+    all.for_each_section([&](const char* name, auto& s) { config.read(name, s); });
+    l.options = all.estimator;
+    ingest::MergedStream stream;
+    stream.add(std::make_unique<ingest::RosbagSource>(
+        dir + "/log.bag", ingest::RosbagSourceOptions::from_rig(l.options.rig)));
+    while (auto m = stream.next()) {
+      if (std::holds_alternative<ImuSample>(m->data) || std::holds_alternative<LidarScan>(m->data)) {
+        l.messages.push_back(std::move(*m));
+      }
+    }
+    return l;
+  }();
+  return log;
+}
+
+struct RunResult {
+  std::vector<FrameResult> frames;
+  std::vector<std::string> events;
+  eval::Trajectory trajectory;
+};
+
+// Feeds the log through `edit` (which may change or drop a message: return false to drop).
+template <class Edit>
+RunResult run(Edit&& edit) {
+  const Log& log = campus_log();
+  Estimator estimator(log.options);
+  RunResult r;
+  auto drain = [&] {
+    FrameResult f;
+    while (estimator.pop_result(f)) {
+      if (f.status != FrameStatus::skipped &&
+          (r.trajectory.poses.empty() || r.trajectory.poses.back().time < f.t)) {
+        eval::StampedPose p;
+        p.time = f.t;
+        p.position = f.state.p;
+        p.orientation = Eigen::Quaterniond(f.state.R);
+        r.trajectory.poses.push_back(p);
+      }
+      f.points_world.clear();  // keep memory small
+      r.frames.push_back(std::move(f));
+    }
+    for (auto& e : estimator.take_events()) r.events.push_back(std::move(e));
+  };
+  for (const auto& original : log.messages) {
+    ingest::SensorMessage m = original;
+    if (!edit(m)) continue;
+    if (auto* imu = std::get_if<ImuSample>(&m.data)) estimator.feed_imu(*imu);
+    if (auto* scan = std::get_if<LidarScan>(&m.data)) estimator.feed_lidar(std::move(*scan));
+    drain();
+  }
+  estimator.finish();
+  drain();
+  return r;
+}
+
+double log_seconds(const ingest::SensorMessage& m) {
+  return diff_seconds(m.t, campus_log().messages.front().t);
+}
+
+void expect_all_finite(const RunResult& r) {
+  for (const auto& f : r.frames) {
+    ASSERT_TRUE(esikf::is_valid(f.state)) << "frame at " << f.t.to_iso_gpst() << " "
+                                          << to_string(f.status) << " " << f.reason;
+    ASSERT_TRUE(f.covariance.allFinite());
+  }
+}
+
+size_t count_reason(const RunResult& r, const std::string& part) {
+  size_t n = 0;
+  for (const auto& f : r.frames) n += f.reason.find(part) != std::string::npos;
+  return n;
+}
+
+TEST(EstimatorRobustness, CleanLogIsAccurate) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const RunResult r = run([](ingest::SensorMessage&) { return true; });
+  expect_all_finite(r);
+  EXPECT_LT(test::lio_ate_m(r.trajectory, test::lio_log_dir()), 0.05);
+}
+
+TEST(EstimatorRobustness, AllNaNScansAreSkippedWithAReason) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const RunResult r = run([](ingest::SensorMessage& m) {
+    if (auto* scan = std::get_if<LidarScan>(&m.data); scan && log_seconds(m) > 8 && log_seconds(m) < 9) {
+      for (auto& p : scan->points) p.x = p.y = p.z = NAN;
+    }
+    return true;
+  });
+  expect_all_finite(r);
+  EXPECT_GE(count_reason(r, "usable points"), 8u);
+  // A second of IMU-only odometry while walking costs little.
+  EXPECT_LT(test::lio_ate_m(r.trajectory, test::lio_log_dir()), 0.2);
+}
+
+TEST(EstimatorRobustness, ScansInsideTheBlindDistanceAreSkipped) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const RunResult r = run([](ingest::SensorMessage& m) {
+    if (auto* scan = std::get_if<LidarScan>(&m.data); scan && log_seconds(m) > 10 && log_seconds(m) < 10.5) {
+      for (auto& p : scan->points) p.x = p.y = p.z = 0.01f;
+    }
+    return true;
+  });
+  expect_all_finite(r);
+  EXPECT_GE(count_reason(r, "blind distance"), 4u);
+}
+
+TEST(EstimatorRobustness, ImuGapOfSeveralSecondsRelocalises) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const RunResult r = run([](ingest::SensorMessage& m) {
+    return !(std::holds_alternative<ImuSample>(m.data) && log_seconds(m) > 9 && log_seconds(m) < 12);
+  });
+  expect_all_finite(r);
+  bool gap_reported = false;
+  for (const auto& e : r.events) gap_reported |= e.find("IMU gap") != std::string::npos;
+  EXPECT_TRUE(gap_reported);
+  EXPECT_GE(count_reason(r, "IMU gap"), 20u);
+  // After the gap the LiDAR re-localises in the existing map: the trajectory stays usable.
+  EXPECT_LT(test::lio_ate_m(r.trajectory, test::lio_log_dir()), 0.5);
+}
+
+TEST(EstimatorRobustness, TimestampJumpBackwardsIsDropped) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const RunResult r = run([](ingest::SensorMessage& m) {
+    const double t = log_seconds(m);
+    if (t > 7 && t < 7.3) {
+      // 0.3 s of both sensors stamped 5 s in the past.
+      if (auto* imu = std::get_if<ImuSample>(&m.data)) imu->t = imu->t.add_seconds(-5.0);
+      if (auto* scan = std::get_if<LidarScan>(&m.data)) scan->start = scan->start.add_seconds(-5.0);
+    }
+    return true;
+  });
+  expect_all_finite(r);
+  EXPECT_GE(count_reason(r, "backwards"), 2u);
+  EXPECT_LT(test::lio_ate_m(r.trajectory, test::lio_log_dir()), 0.2);
+}
+
+}  // namespace
+}  // namespace livgo
