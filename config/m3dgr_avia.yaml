@@ -48,3 +48,27 @@ rig:
     distortion: [0, 0, 0, 0]
   gnss:
     lever_arm_guess: [0, 0, 0]
+# Estimator (LIO). VoxelMap and noise as FAST-LIVO2's Avia configuration (lio: voxel_size 0.5,
+# max_layer 2, max_points_num 50, layer_init_num 5, min_eigen_value 0.0025 as planar threshold,
+# dept_err 0.02 m, beam_err 0.05 deg; imu acc_cov 0.5, gyr_cov 0.3 per sample at 200 Hz, which
+# as densities are ~25x and ~160x the datasheet values above). Not yet checked on M3DGR itself
+# (no M3DGR sequence in ../shared/data): keep or change them once a real run says so.
+propagation:
+  gyro_noise_scale: 160
+  accel_noise_scale: 25
+voxel_map:
+  voxel_size: 0.5
+  max_layer: 2
+  layer_min_points: [5, 5, 5, 5, 5]
+  planar_threshold: 0.0025
+  max_points_per_voxel: 50
+lidar_update:
+  range_sigma_m: 0.02
+  bearing_sigma_rad: 0.00087
+lidar:
+  downsample_voxel_m: 0.4
+  max_range_m: 150
+gnss:
+  enable: false
+visual:
+  enable: false

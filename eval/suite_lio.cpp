@@ -59,13 +59,13 @@ std::vector<FrameRow> read_frames(const fs::path& path, double shift_s, double s
     std::vector<std::string> f;
     std::stringstream s(line);
     std::string field;
-    while (f.size() < 16 && std::getline(s, field, ',')) f.push_back(field);
-    if (f.size() < 16) throw InputError(path.string(), "short row: " + line);
+    while (f.size() < 17 && std::getline(s, field, ',')) f.push_back(field);
+    if (f.size() < 17) throw InputError(path.string(), "short row: " + line);
     FrameRow r;
     r.t_s = std::stod(f[0]) + shift_s - start_gpst_s;
     r.ok = f[1] == "ok";
     r.degenerate = f[9] == "1";
-    r.total_ms = std::stod(f[15]);
+    r.total_ms = std::stod(f[16]);
     rows.push_back(r);
   }
   return rows;
@@ -130,18 +130,17 @@ RunOutput run_lio(const RunContext& ctx) {
     return n ? static_cast<double>(degenerate) / n : -1.0;
   };
   out.figures.emplace_back("degenerate_fraction", fraction([](double) { return true; }));
-  for (const char* region : {"corridor", "trees", "canyon"}) {
-    const double f = fraction([&](double t) { return inside(truth.timeline, region, t); });
-    if (f >= 0) out.figures.emplace_back(std::string("degenerate_fraction_") + region, f);
+  // Per timeline event of the simulator (scenario.yaml), and for the structured time: moving,
+  // not labelled degenerate (corridor, open field) and not under trees.
+  for (const char* event : {"lidar_degenerate", "corridor", "tree_cover", "street_canyon"}) {
+    const double f = fraction([&](double t) { return inside(truth.timeline, event, t); });
+    if (f >= 0) out.figures.emplace_back(std::string("degenerate_fraction_") + event, f);
   }
-  bool has_corridor = false;
-  for (const auto& e : truth.timeline) has_corridor |= e.name == "corridor";
-  if (has_corridor) {
-    out.figures.emplace_back("degenerate_fraction_outside_corridor", fraction([&](double t) {
-                               return !inside(truth.timeline, "corridor", t) &&
-                                      !inside(truth.timeline, "static", t);
-                             }));
-  }
+  const double structured = fraction([&](double t) {
+    return !inside(truth.timeline, "lidar_degenerate", t) &&
+           !inside(truth.timeline, "tree_cover", t) && !inside(truth.timeline, "static", t);
+  });
+  if (structured >= 0) out.figures.emplace_back("degenerate_fraction_structured", structured);
   out.figures.emplace_back("frames", static_cast<double>(summary.frames));
   out.figures.emplace_back("frames_ok", static_cast<double>(summary.frames_ok));
   out.figures.emplace_back("frame_median_ms", summary.frame_timing.median_ms);

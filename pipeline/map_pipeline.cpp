@@ -43,6 +43,7 @@ class FrameTable {
     if (!out_) throw Error(path + ": cannot write");
     out_ << "t_gpst_s,status,points_raw,points_used,points_matched,iterations,"
             "lambda_min_position,lambda_min_rotation,smoothed_position,degenerate,"
+            "lambda_max_position,"
             "preprocess_ms,propagate_ms,undistort_ms,update_ms,map_ms,total_ms,reason\n";
     out_.setf(std::ios::fixed);
   }
@@ -53,6 +54,7 @@ class FrameTable {
     out_.precision(3);
     out_ << r.degeneracy.lambda_min_position << ',' << r.degeneracy.lambda_min_rotation << ','
          << r.degeneracy.smoothed_position << ',' << (r.degeneracy.degenerate ? 1 : 0) << ','
+         << r.degeneracy.lambda_max_position << ','
          << r.timings.preprocess_ms << ',' << r.timings.propagate_ms << ','
          << r.timings.undistort_ms << ',' << r.timings.update_ms << ',' << r.timings.map_ms
          << ',' << r.timings.total_ms << ",\"" << r.reason << "\"\n";

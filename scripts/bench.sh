@@ -56,6 +56,51 @@ json.dump(data, open(f"{out}/ingest_stream.json", "w"))
 print(json.dumps(data))
 PY
 
+# LIO per frame: `livgo map` on a 60 s campus walk whose Avia-like LiDAR returns about 24,000
+# points per scan (34,000 rays, the rest see sky). The figure is FrameTimings::total_ms
+# (preprocess + propagation + undistortion + iterated update + map update), from frames.csv.
+lio_dir="$build/bench-data/campus_lio_60s"
+if [ ! -f "$lio_dir/log.bag" ]; then
+  echo "== making the LIO bench log: livgo simulate --scenario campus --duration 60 (34k rays/scan)"
+  "$livgo" --log-level warn simulate --scenario campus --duration 60 \
+    --set lidar.points_per_scan=34000 --force -o "$lio_dir"
+fi
+lio_frames() {  # name, map output folder: per-frame medians from frames.csv
+  /usr/bin/python3 - "$1" "$2" "$out" "$machine" <<'PY'
+import csv, json, statistics, sys
+name, folder, out, machine = sys.argv[1:5]
+rows = [r for r in csv.DictReader(open(f"{folder}/frames.csv")) if r["status"] == "ok"]
+med = lambda k: round(statistics.median(float(r[k]) for r in rows), 3)
+total = sorted(float(r["total_ms"]) for r in rows)
+data = {"name": name, "frames": len(rows), "raw_points_median": med("points_raw"),
+        "used_points_median": med("points_used"), "frame_median_ms": med("total_ms"),
+        "frame_p95_ms": round(total[int(0.95 * (len(total) - 1))], 3),
+        "preprocess_ms": med("preprocess_ms"), "propagate_ms": med("propagate_ms"),
+        "undistort_ms": med("undistort_ms"), "update_ms": med("update_ms"),
+        "map_ms": med("map_ms"), "machine": machine}
+json.dump(data, open(f"{out}/{name}.json", "w"))
+print(json.dumps(data))
+PY
+}
+echo "== livgo map (LIO) on it"
+time_process map_campus_60s "$livgo" --log-level warn map --config "$lio_dir/livgo.yaml" \
+  --bag "$lio_dir/log.bag" --force -o "$out/map_campus_60s"
+lio_frames lio_frame_campus_24k "$out/map_campus_60s"
+rm -rf "$out/map_campus_60s"
+
+# Peak memory of a 10-minute LIO run (opt-in: the 600 s log takes ~10 min to simulate).
+if [ "${LIVGO_BENCH_LONG:-0}" = 1 ]; then
+  long_dir="$build/bench-data/campus_600s"
+  if [ ! -f "$long_dir/log.bag" ]; then
+    "$livgo" --log-level warn simulate --scenario campus --duration 600 --set camera.rate_hz=1 \
+      --force -o "$long_dir"
+  fi
+  echo "== livgo map (LIO) on a 10-minute campus log"
+  time_process map_campus_600s "$livgo" --log-level warn map --config "$long_dir/livgo.yaml" \
+    --bag "$long_dir/log.bag" --force -o "$out/map_campus_600s"
+  rm -rf "$out/map_campus_600s"
+fi
+
 # One file with everything, kept in the repository's bench/ folder for the README's table.
 /usr/bin/python3 - "$out" "$(dirname "$0")/../bench/results.json" "$machine" <<'PY'
 import json, os, sys, datetime

@@ -47,7 +47,9 @@ ScenarioWorld campus(unsigned seed) {
   World& w = s.world;
   w.add_ground(-200, -200, 200, 200, 0.0, p.ground);
   // Buildings around the square (-30..30)^2, leaving the square open.
-  const double ring[][5] = {{-50, 0, 20, 60, 14}, {0, -50, 50, 20, 18}, {-45, 55, 30, 30, 12},
+  // (The north-west block stands north of the corridor's axis y = 60: in line with it, its
+  // facade closed the corridor's far end and made the corridor well constrained along x.)
+  const double ring[][5] = {{-50, 0, 20, 60, 14}, {0, -50, 50, 20, 18}, {-45, 95, 30, 30, 12},
                             {0, 110, 40, 20, 16}, {140, 10, 30, 40, 20}, {70, 110, 30, 20, 10}};
   for (const auto& b : ring)
     w.add_box({b[0], b[1], 0}, {b[2], b[3], b[4]}, 0.0, u(rng) < 0.5 ? p.brick : p.glass);

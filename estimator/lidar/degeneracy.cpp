@@ -12,19 +12,21 @@ void DegeneracyOptions::bind(ConfigSection& s) {
 }
 
 namespace {
-double smallest_eigenvalue(const Eigen::Matrix3d& m) {
+Eigen::Vector3d eigenvalues(const Eigen::Matrix3d& m) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(0.5 * (m + m.transpose()),
                                                               Eigen::EigenvaluesOnly);
-  return std::max(0.0, solver.eigenvalues()[0]);
+  return solver.eigenvalues().cwiseMax(0.0);  // ascending
 }
 }  // namespace
 
 DegeneracyMeasure pose_information_eigenvalues(const esikf::Covariance& information) {
   DegeneracyMeasure d;
-  d.lambda_min_position =
-      smallest_eigenvalue(information.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
+  const Eigen::Vector3d pos =
+      eigenvalues(information.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
+  d.lambda_min_position = pos[0];
+  d.lambda_max_position = pos[2];
   d.lambda_min_rotation =
-      smallest_eigenvalue(information.block<3, 3>(esikf::idx::rot, esikf::idx::rot));
+      eigenvalues(information.block<3, 3>(esikf::idx::rot, esikf::idx::rot))[0];
   d.smoothed_position = d.lambda_min_position;
   d.smoothed_rotation = d.lambda_min_rotation;
   return d;

@@ -21,6 +21,7 @@ struct DegeneracyOptions {
 struct DegeneracyMeasure {
   double lambda_min_position = 0.0;
   double lambda_min_rotation = 0.0;
+  double lambda_max_position = 0.0;  // for the conditioning (lambda_min / lambda_max)
   double smoothed_position = 0.0;
   double smoothed_rotation = 0.0;
   bool degenerate = true;

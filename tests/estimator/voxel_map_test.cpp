@@ -369,6 +369,7 @@ TEST(VoxelMap, MatchPicksTheMostLikelyPlane) {
 TEST(VoxelMap, MatchStaysWithinThePlanesExtent) {
   VoxelMapOptions o;
   o.voxel_size = 1.0;
+  o.min_spread_ratio = 0.0;  // the strip is 9x longer than wide: let it be a plane here
   VoxelMap map(o);
   // A 10 cm wide strip along y: a plane, but only known near x = 0.5.
   std::mt19937 rng(9);
@@ -385,6 +386,33 @@ TEST(VoxelMap, MatchStaysWithinThePlanesExtent) {
   EXPECT_TRUE(map.match({0.52, 0.9, 0.501}, cov).has_value());
   // Within 3 sqrt(l2) of the centre (FAST-LIVO2's disc) but 4 strip widths off to the side.
   EXPECT_FALSE(map.match({0.9, 0.5, 0.501}, cov).has_value());
+}
+
+TEST(VoxelMap, SingleScanRingMakesNoPlane) {
+  // One ring of a spinning LiDAR crossing a voxel: a thin arc of points on the ground. Any
+  // "plane" through it has an arbitrary tilt; it must wait for more (2-D) coverage.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 0.003);
+  std::vector<MapPoint> ring;
+  for (int i = 0; i < 40; ++i) {
+    const double a = 0.02 * i;
+    ring.push_back({Eigen::Vector3d(0.1 + 0.8 * a, 0.5 + 0.05 * a * a + n(rng), 0.2 + n(rng)),
+                    isotropic(0.003)});
+  }
+  VoxelMapOptions o;
+  o.voxel_size = 1.0;
+  VoxelMap strict(o);
+  strict.insert(ring);
+  EXPECT_EQ(strict.plane_count(), 0u);
+  o.min_spread_ratio = 0.0;
+  VoxelMap loose(o);
+  loose.insert(ring);
+  EXPECT_EQ(loose.plane_count(), 1u);
+  // Once a second ring 0.3 m away fills the voxel in two dimensions, it is a plane.
+  std::vector<MapPoint> second = ring;
+  for (auto& p : second) p.position.y() += 0.3;
+  strict.insert(second);
+  EXPECT_EQ(strict.plane_count(), 1u);
 }
 
 // ---- 6. Empty map and non-finite input ----------------------------------------------------
