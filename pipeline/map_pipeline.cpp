@@ -155,15 +155,17 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   };
 
   progress.begin_stage("mapping", 0.0, 0.95);
-  size_t count = 0;
+  size_t count = 0, imu_count = 0, scan_count = 0;
   while (auto msg = stream.next()) {
     if ((++count & 0x3FF) == 0) cancel.throw_if_cancelled();
     if (!first_t) first_t = msg->t;
     if (request.max_duration_s && diff_seconds(msg->t, *first_t) > *request.max_duration_s) break;
     last_t = msg->t;
     if (auto* imu = std::get_if<ImuSample>(&msg->data)) {
+      ++imu_count;
       estimator.feed_imu(*imu);
     } else if (auto* scan = std::get_if<LidarScan>(&msg->data)) {
+      ++scan_count;
       estimator.feed_lidar(std::move(*scan));
     } else {
       continue;
@@ -177,6 +179,21 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   estimator.finish();
   drain();
   cancel.throw_if_cancelled();
+  // Nothing to map: say which input is missing instead of writing empty files.
+  const auto& topics = options.estimator.rig.topics;
+  if (scan_count == 0) {
+    throw InputError(request.bag_path, "no LiDAR scan on topic '" + topics.lidar +
+                                           "' (rig.topics.lidar; `livgo inspect` lists topics)");
+  }
+  if (imu_count == 0) {
+    throw InputError(request.bag_path, "no IMU sample on topic '" + topics.imu +
+                                           "' (rig.topics.imu; `livgo inspect` lists topics)");
+  }
+  if (trajectory.poses.empty()) {
+    throw InputError(request.bag_path, "no LiDAR frame could be used (" +
+                                           std::to_string(summary.frames_skipped) +
+                                           " skipped; see the log for why)");
+  }
 
   progress.begin_stage("writing outputs", 0.95, 1.0);
   frames.close(folder.file("frames.csv"));

@@ -76,7 +76,8 @@ struct Candidate {
 };
 
 void consider(const PlaneFit& plane, int layer, const Eigen::Vector3d& p,
-              const Eigen::Matrix3d& cov, double sigma_gate, Candidate& best) {
+              const Eigen::Matrix3d& cov, double sigma_gate, double extent_sigma,
+              Candidate& best) {
   const Eigen::Vector3d diff = p - plane.center;
   const double distance = plane.normal.dot(diff);
   // The plane is only known where its points were: reject projections beyond 3 sigma of the
@@ -85,7 +86,7 @@ void consider(const PlaneFit& plane, int layer, const Eigen::Vector3d& p,
   const double a2 = plane.axes.col(2).dot(diff);
   // l2 >= l1 > l0 >= 0 for every valid fit, so both divisions are safe.
   const double spread = a1 * a1 / plane.eigenvalues(1) + a2 * a2 / plane.eigenvalues(2);
-  if (!(spread <= 9.0)) return;
+  if (!(spread <= extent_sigma * extent_sigma)) return;
 
   Eigen::Matrix<double, 1, 6> J;
   J << diff.transpose(), -plane.normal.transpose();
@@ -124,6 +125,8 @@ void VoxelMapOptions::bind(ConfigSection& s) {
           "after this many points a voxel's plane is frozen and new points are dropped");
   s.field("map_radius_m", map_radius_m, "root voxels farther than this are dropped, m");
   s.field("sigma_gate", sigma_gate, "match gate on |distance| in sigmas of its variance");
+  s.field("extent_sigma", extent_sigma,
+          "a match must project within this many sigmas of the plane's in-plane spread");
 }
 
 std::size_t VoxelKeyHash::operator()(const VoxelKey& k) const noexcept {
@@ -279,7 +282,7 @@ struct VoxelMap::Node {
   void search(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov, const VoxelMapOptions& o,
               Candidate& best) const {
     if (plane) {
-      consider(*plane, layer, p, cov, o.sigma_gate, best);
+      consider(*plane, layer, p, cov, o.sigma_gate, o.extent_sigma, best);
       return;
     }
     if (!children) return;

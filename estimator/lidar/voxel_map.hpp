@@ -34,6 +34,7 @@ struct VoxelMapOptions {
   int max_points_per_voxel = 50;  // then the plane is frozen: no refits, new points not stored
   double map_radius_m = 200.0;    // remove_far_from() drops root voxels farther than this
   double sigma_gate = 3.0;        // match accepts |distance| < sigma_gate * sqrt(variance)
+  double extent_sigma = 3.0;      // and its projection within this many sigmas of the points
 
   // layer_min_points goes through ConfigSection's list of numbers (there is no std::vector<int>
   // field); values must be whole numbers.

@@ -16,7 +16,7 @@ namespace {
 
 State random_state(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
-  auto vec = [&](double s) { return Eigen::Vector3d(n(rng), n(rng), n(rng)) * s; };
+  auto vec = [&](double s) -> Eigen::Vector3d { return Eigen::Vector3d(n(rng), n(rng), n(rng)) * s; };
   State x;
   x.R = so3::exp(vec(1.0));
   x.p = vec(5.0);

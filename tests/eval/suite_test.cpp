@@ -64,8 +64,8 @@ class SuiteRun : public ::testing::Test {
     options.duration_s = 20.0;
     options.seed = 3;
     options.output_dir = dir_->string();
-    // GNSS-only rows today: the camera and LiDAR would only cost time.
-    options.sim_overrides = {"scenario.camera=false", "scenario.lidar=false"};
+    // No row reads the camera yet: it would only cost time.
+    options.sim_overrides = {"scenario.camera=false"};
     options.plot_script = std::string(LIVGO_SOURCE_DIR) + "/scripts/plot_run.py";
     fractions_ = new std::vector<double>;
     Progress progress([](double f, std::string_view) { fractions_->push_back(f); });
@@ -102,7 +102,8 @@ TEST_F(SuiteRun, WritesTablesWithTheSppRow) {
   EXPECT_NE(md.find("- seed: 3"), std::string::npos) << md;
   EXPECT_NE(md.find("- duration: 20.0 s"), std::string::npos) << md;
   EXPECT_NE(md.find("- machine: "), std::string::npos) << md;
-  EXPECT_NE(md.find("| lio | pending |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| lio | n/a / "), std::string::npos) << md;  // G is not georeferenced
+  EXPECT_NE(md.find("| lio_gnss_full | pending |"), std::string::npos) << md;
   EXPECT_NE(md.find("Coverage (epochs with a solution"), std::string::npos) << md;
 
   const auto js = nlohmann::json::parse(slurp(*dir_ / "table.json"));
@@ -122,6 +123,22 @@ TEST_F(SuiteRun, WritesTablesWithTheSppRow) {
     }
   }
   EXPECT_TRUE(found);
+}
+
+TEST_F(SuiteRun, LioRowRunsAndFindsTheOpenFieldDegenerate) {
+  const auto js = nlohmann::json::parse(slurp(*dir_ / "table.json"));
+  bool found = false;
+  for (const auto& run : js["runs"]) {
+    if (run["configuration"] != "lio") continue;
+    found = true;
+    ASSERT_EQ(run["status"], "ok") << run.dump();
+    EXPECT_TRUE(run["enu_rmse_m"].is_null());
+    // Ground only: the LiDAR constrains height, roll and pitch, nothing else (issue: >= 90 %).
+    EXPECT_GE(run["figures"]["degenerate_fraction"].get<double>(), 0.9) << run.dump();
+  }
+  EXPECT_TRUE(found);
+  EXPECT_TRUE(fs::is_regular_file(*dir_ / "open" / "lio" / "modes.csv"));
+  EXPECT_TRUE(fs::is_regular_file(*dir_ / "open" / "lio" / "map" / "trajectory_local.tum"));
 }
 
 TEST_F(SuiteRun, SppIsWithinFiveMetresInOpenSky) {

@@ -83,6 +83,21 @@ TEST(MapPipeline, GnssSwitchIsReportedNotIgnored) {
   EXPECT_TRUE(reported);
 }
 
+TEST(MapPipeline, M3dgrPresetsAreCompleteConfigurations) {
+  for (const char* name : {"m3dgr_avia.yaml", "m3dgr_mid360.yaml", "example.yaml"}) {
+    Config config = Config::load_file(std::string(LIVGO_SOURCE_DIR) + "/config/" + name);
+    config.ignore_section("log");
+    pipeline::MapOptions options;
+    options.for_each_section([&](const char* section, auto& s) { config.read(section, s); });
+    EXPECT_NO_THROW(config.check_all_sections_read()) << name;
+    if (std::string(name) != "example.yaml") {
+      EXPECT_EQ(options.estimator.voxel_map.voxel_size, 0.5) << name;
+      EXPECT_EQ(options.estimator.voxel_map.max_layer, 2) << name;
+      EXPECT_FALSE(options.estimator.gnss.enable) << name;
+    }
+  }
+}
+
 TEST(MapPipeline, MissingBagFailsBeforeAnyOutput) {
   const fs::path out = scratch("missing");
   pipeline::MapRequest request;
@@ -95,6 +110,27 @@ TEST(MapPipeline, MissingBagFailsBeforeAnyOutput) {
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no_such.bag"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(MapPipeline, WrongLidarTopicIsNamed) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  auto options = options_for(log);
+  options.estimator.rig.topics.lidar = "/no/such/topic";
+  const fs::path out = scratch("wrong_topic");
+  pipeline::MapRequest request;
+  request.bag_path = log + "/log.bag";
+  request.output_dir = out.string();
+  request.max_duration_s = 2.0;
+  Progress progress;
+  CancelToken cancel;
+  try {
+    pipeline::run_map(request, options, progress, cancel);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/no/such/topic"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(out));
 }
