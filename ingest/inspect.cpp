@@ -35,7 +35,9 @@ struct TopicAccumulator {
     stats.start_gpst_s = first.seconds();
     stats.end_gpst_s = last.seconds();
     const double span = diff_seconds(last, first);
-    stats.rate_hz = stats.count > 1 && span > 0 ? (stats.count - 1) / span : 0.0;
+    // Messages that all arrive within 10 ms (ephemerides sent as one burst) have no rate: the
+    // quotient would be a meaningless 1e9 Hz.
+    stats.rate_hz = stats.count > 1 && span >= 0.01 ? (stats.count - 1) / span : 0.0;
     stats.max_gap_s = max_gap_s;
     return stats;
   }

@@ -216,6 +216,9 @@ TEST(InspectCommand, SimulatedLogTextAndJson) {
   EXPECT_NEAR(topics["/livox/avia/imu"]["rate_hz"].get<double>(), 200.0, 0.5);
   EXPECT_NEAR(topics["/livox/avia/imu"]["max_gap_s"].get<double>(), 0.005, 1e-4);
   EXPECT_EQ(topics["/livox/avia/lidar"]["count"], 30);
+  // Ephemerides arrive as one burst: no rate rather than a quotient over nanoseconds.
+  ASSERT_TRUE(topics.count("/ublox_driver/ephem"));
+  EXPECT_LT(topics["/ublox_driver/ephem"]["rate_hz"].get<double>(), 1000.0);
   EXPECT_EQ(topics["/livox/avia/lidar"]["type"], "livox_ros_driver/CustomMsg");
   const auto& obs = j["sources"][1];
   EXPECT_EQ(obs["format"], "rinex_obs");
