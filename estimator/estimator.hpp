@@ -30,7 +30,7 @@ namespace livgo {
 
 // YAML section `estimator`: limits on the input.
 struct EstimatorLimits {
-  double max_imu_gap_s = 0.5;     // a longer gap re-localises (velocity and pose prior widened)
+  double max_imu_gap_s = 0.5;     // a longer gap: constant-velocity bridge, widened priors
   double max_scan_duration_s = 0.5;  // longer sweeps are rejected as corrupt
   int min_points = 20;            // fewer usable points: the frame is skipped
   int min_matches = 10;           // fewer plane matches: no LiDAR update (IMU only)

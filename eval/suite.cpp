@@ -196,31 +196,6 @@ const SuiteConfiguration& find_configuration(const std::string& name) {
   throw Error("unknown configuration '" + name + "' (known: " + known + ")");
 }
 
-struct LogTruth {
-  Trajectory gt;
-  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();
-  double start_gpst_s = 0.0;
-};
-
-LogTruth read_log_truth(const fs::path& log_dir) {
-  LogTruth t;
-  t.gt = read_tum((log_dir / "groundtruth.tum").string());
-  const std::string yaml_path = (log_dir / "scenario.yaml").string();
-  try {
-    const YAML::Node root = YAML::LoadFile(yaml_path);
-    const YAML::Node truth = root["truth"];
-    const YAML::Node arm = truth["lever_arm"];
-    if (!arm || !arm.IsSequence() || arm.size() != 3) {
-      throw InputError(yaml_path, "truth.lever_arm: expected a list of 3 numbers");
-    }
-    t.lever_arm = Eigen::Vector3d(arm[0].as<double>(), arm[1].as<double>(), arm[2].as<double>());
-    t.start_gpst_s = truth["start_gpst_s"].as<double>();
-  } catch (const YAML::Exception& e) {
-    throw InputError(yaml_path, e.what());
-  }
-  return t;
-}
-
 void write_errors_csv(const fs::path& path, const Trajectory& reference, const Trajectory& est,
                       double start_gpst_s) {
   const MatchedPoses m = associate(reference.poses, est.poses, AssociationOptions{});
@@ -320,6 +295,37 @@ std::string cell_text(const RunResult& r) {
 }
 
 }  // namespace
+
+LogTruth read_log_truth(const std::string& log_dir) {
+  LogTruth t;
+  t.gt = read_tum((fs::path(log_dir) / "groundtruth.tum").string());
+  const std::string yaml_path = (fs::path(log_dir) / "scenario.yaml").string();
+  try {
+    const YAML::Node root = YAML::LoadFile(yaml_path);
+    const YAML::Node truth = root["truth"];
+    const YAML::Node arm = truth["lever_arm"];
+    if (!arm || !arm.IsSequence() || arm.size() != 3) {
+      throw InputError(yaml_path, "truth.lever_arm: expected a list of 3 numbers");
+    }
+    t.lever_arm = Eigen::Vector3d(arm[0].as<double>(), arm[1].as<double>(), arm[2].as<double>());
+    t.start_gpst_s = truth["start_gpst_s"].as<double>();
+    t.gnss_time_offset_s = truth["gnss_time_offset_s"].as<double>();
+    for (const auto& e : root["timeline"]) {
+      t.timeline.push_back(
+          {e["event"].as<std::string>(), e["start_s"].as<double>(), e["end_s"].as<double>()});
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(yaml_path, e.what());
+  }
+  return t;
+}
+
+bool LogTruth::during(const std::string& event, double t_s) const {
+  for (const auto& e : timeline) {
+    if (e.event == event && t_s >= e.start_s && t_s <= e.end_s) return true;
+  }
+  return false;
+}
 
 // ---- registry -------------------------------------------------------------------------------
 
@@ -460,7 +466,7 @@ SuiteResult run_suite(const SuiteOptions& options, Progress& progress, const Can
     if (ec) throw Error(scenario_dir.string() + ": cannot create (" + ec.message() + ")");
     Progress sim_progress([&progress](double f, std::string_view) { progress.report(f); });
     sim::simulate(sim_options, log_dir.string(), true, sim_progress, cancel);
-    const LogTruth truth = read_log_truth(log_dir);
+    const LogTruth truth = read_log_truth(log_dir.string());
 
     progress.begin_stage("evaluating " + scenario, begin + 0.85 * share, begin + share);
     for (size_t ci = 0; ci < configs.size(); ++ci) {

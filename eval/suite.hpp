@@ -128,6 +128,24 @@ struct SuiteResult {
 // replace_existing. A configuration that fails on one log is recorded (status failed), not thrown.
 SuiteResult run_suite(const SuiteOptions& options, Progress& progress, const CancelToken& cancel);
 
+// What the simulator wrote about a log besides the sensor data: the ground truth and, from
+// scenario.yaml, the hidden truth and the timeline of events (scenario seconds).
+struct TimelineEvent {
+  std::string event;
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+struct LogTruth {
+  Trajectory gt;  // groundtruth.tum
+  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();
+  double start_gpst_s = 0.0;        // scenario time 0
+  double gnss_time_offset_s = 0.0;  // GNSS clock minus recorder clock
+  std::vector<TimelineEvent> timeline;
+  bool during(const std::string& event, double t_s) const;
+};
+// Throws InputError naming the file when groundtruth.tum or scenario.yaml is unusable.
+LogTruth read_log_truth(const std::string& log_dir);
+
 // Pieces used by the configurations and tests.
 // The ground truth (IMU poses) moved to the point `lever_arm` in the IMU frame (same orientation).
 Trajectory move_to_lever_arm(const Trajectory& imu_truth, const Eigen::Vector3d& lever_arm);

@@ -1,10 +1,7 @@
-#include <yaml-cpp/yaml.h>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include "core/config.hpp"
 #include "eval/suite_runs.hpp"
 #include "pipeline/map_pipeline.hpp"
 
@@ -13,33 +10,6 @@ namespace livgo::eval {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct TimelineEvent {
-  std::string name;
-  double start_s = 0.0, end_s = 0.0;
-};
-
-struct ScenarioTruth {
-  double start_gpst_s = 0.0;
-  double gnss_time_offset_s = 0.0;
-  std::vector<TimelineEvent> timeline;
-};
-
-ScenarioTruth read_scenario_truth(const fs::path& path) {
-  ScenarioTruth t;
-  try {
-    const YAML::Node root = YAML::LoadFile(path.string());
-    t.start_gpst_s = root["truth"]["start_gpst_s"].as<double>();
-    t.gnss_time_offset_s = root["truth"]["gnss_time_offset_s"].as<double>();
-    for (const auto& e : root["timeline"]) {
-      t.timeline.push_back(
-          {e["event"].as<std::string>(), e["start_s"].as<double>(), e["end_s"].as<double>()});
-    }
-  } catch (const YAML::Exception& e) {
-    throw InputError(path.string(), e.what());
-  }
-  return t;
-}
 
 struct FrameRow {
   double t_s = 0.0;  // scenario seconds (GPS time of the truth)
@@ -71,23 +41,12 @@ std::vector<FrameRow> read_frames(const fs::path& path, double shift_s, double s
   return rows;
 }
 
-bool inside(const std::vector<TimelineEvent>& timeline, const std::string& name, double t) {
-  for (const auto& e : timeline) {
-    if (e.name == name && t >= e.start_s && t <= e.end_s) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 RunOutput run_lio(const RunContext& ctx) {
   const fs::path log(ctx.log_dir);
   const fs::path work(ctx.work_dir);
-  Config config = Config::load_file((log / "livgo.yaml").string());
-  config.ignore_section("log");
-  pipeline::MapOptions options;
-  options.for_each_section([&](const char* name, auto& section) { config.read(name, section); });
-  config.check_all_sections_read();
+  pipeline::MapOptions options = pipeline::load_map_options((log / "livgo.yaml").string());
   options.estimator.gnss.enable = false;
   options.estimator.visual.enable = false;
 
@@ -99,7 +58,7 @@ RunOutput run_lio(const RunContext& ctx) {
   const pipeline::MapSummary summary =
       pipeline::run_map(request, options, progress, ctx.cancel ? *ctx.cancel : never);
 
-  const ScenarioTruth truth = read_scenario_truth(log / "scenario.yaml");
+  const LogTruth truth = read_log_truth(log.string());
   RunOutput out;
   out.estimate = read_tum((work / "map" / "trajectory_local.tum").string());
   const double shift = truth.gnss_time_offset_s;
@@ -133,12 +92,12 @@ RunOutput run_lio(const RunContext& ctx) {
   // Per timeline event of the simulator (scenario.yaml), and for the structured time: moving,
   // not labelled degenerate (corridor, open field) and not under trees.
   for (const char* event : {"lidar_degenerate", "corridor", "tree_cover", "street_canyon"}) {
-    const double f = fraction([&](double t) { return inside(truth.timeline, event, t); });
+    const double f = fraction([&](double t) { return truth.during(event, t); });
     if (f >= 0) out.figures.emplace_back(std::string("degenerate_fraction_") + event, f);
   }
   const double structured = fraction([&](double t) {
-    return !inside(truth.timeline, "lidar_degenerate", t) &&
-           !inside(truth.timeline, "tree_cover", t) && !inside(truth.timeline, "static", t);
+    return !truth.during("lidar_degenerate", t) && !truth.during("tree_cover", t) &&
+           !truth.during("static", t);
   });
   if (structured >= 0) out.figures.emplace_back("degenerate_fraction_structured", structured);
   out.figures.emplace_back("frames", static_cast<double>(summary.frames));

@@ -20,6 +20,16 @@ void MapOutputOptions::bind(ConfigSection& s) {
   s.field("max_points", max_points, "cap on map.ply points");
 }
 
+MapOptions load_map_options(const std::string& path, const std::vector<std::string>& overrides) {
+  Config config = Config::load_file(path);
+  for (const auto& assignment : overrides) config.apply_override(assignment);
+  config.ignore_section("log");
+  MapOptions options;
+  options.for_each_section([&](const char* name, auto& section) { config.read(name, section); });
+  config.check_all_sections_read();
+  return options;
+}
+
 namespace {
 
 TimingSummary summarize(std::vector<double> ms) {

@@ -41,6 +41,12 @@ struct MapOptions {
   }
 };
 
+// A configuration file (livgo.yaml, a preset) with `--set` style overrides applied, every
+// section read and unknown ones rejected; the `log` section, which the program owns, is
+// accepted and ignored. Throws livgo::Error naming file, line and key.
+MapOptions load_map_options(const std::string& path,
+                            const std::vector<std::string>& overrides = {});
+
 struct MapRequest {
   std::string bag_path;
   std::string output_dir;

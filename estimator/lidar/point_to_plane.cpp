@@ -1,7 +1,6 @@
 #include "estimator/lidar/point_to_plane.hpp"
 
 #include <algorithm>
-#include <optional>
 #include <thread>
 
 #include "core/lie.hpp"
@@ -44,10 +43,18 @@ PointToPlaneModel::PointToPlaneModel(const VoxelMap& map,
       options_(options) {}
 
 void PointToPlaneModel::associate(const esikf::State& x) {
-  // Each point is matched independently against the (read-only) map: split the points over
-  // threads, each filling its own slots, then compact in point order (deterministic).
-  std::vector<std::optional<Match>> slots(points_.size());
-  auto work = [&](size_t begin, size_t end) {
+  // Each point is matched independently against the (read-only) map: contiguous chunks of
+  // points go to threads, each appending to its own list; the lists are joined in chunk order,
+  // so the result is the same for any thread count.
+  const size_t n = points_.size();
+  const size_t threads = std::clamp<size_t>(static_cast<size_t>(std::max(1, options_.threads)),
+                                            1, std::max<size_t>(1, n / 500));
+  const size_t chunk = (n + threads - 1) / threads;
+  std::vector<std::vector<Match>> found(threads);
+  auto work = [&](size_t t) {
+    const size_t begin = std::min(n, t * chunk), end = std::min(n, (t + 1) * chunk);
+    std::vector<Match>& out = found[t];
+    out.reserve(end - begin);
     for (size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d& p = points_[i];
       const Eigen::Vector3d world = x.R * p + x.p;
@@ -56,30 +63,16 @@ void PointToPlaneModel::associate(const esikf::State& x) {
       const Eigen::Matrix3d cov = x.R * covariances_[i] * x.R.transpose() +
                                   Rp_hat * prior_rot_cov_ * Rp_hat.transpose() + prior_pos_cov_;
       if (const auto plane = map_.match(world, cov)) {
-        slots[i] = Match{i, plane->normal, plane->center, plane->covariance};
+        out.push_back(Match{i, plane->normal, plane->center, plane->covariance});
       }
     }
   };
-  const size_t threads =
-      std::clamp<size_t>(static_cast<size_t>(std::max(1, options_.threads)), 1,
-                         std::max<size_t>(1, points_.size() / 500));
-  if (threads <= 1) {
-    work(0, points_.size());
-  } else {
-    std::vector<std::thread> pool;
-    const size_t chunk = (points_.size() + threads - 1) / threads;
-    for (size_t t = 1; t < threads; ++t) {
-      pool.emplace_back(work, std::min(points_.size(), t * chunk),
-                        std::min(points_.size(), (t + 1) * chunk));
-    }
-    work(0, std::min(points_.size(), chunk));
-    for (auto& th : pool) th.join();
-  }
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
   matches_.clear();
-  matches_.reserve(points_.size());
-  for (auto& slot : slots) {
-    if (slot) matches_.push_back(std::move(*slot));
-  }
+  for (auto& part : found) matches_.insert(matches_.end(), part.begin(), part.end());
 }
 
 bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,

@@ -5,7 +5,7 @@ add_test(NAME simulate.campus_lio_log
 set_tests_properties(simulate.campus_lio_log PROPERTIES FIXTURES_SETUP campus_lio_log TIMEOUT 300)
 livgo_add_test(pipeline_tests
   SOURCES map_pipeline_test.cpp estimator_robustness_test.cpp lidar_register_test.cpp
-  DEPS livgo_pipeline livgo_eval livgo_ingest
+  DEPS livgo_pipeline livgo_eval livgo_eval_suite livgo_ingest
   PROPERTIES FIXTURES_REQUIRED campus_lio_log)
 target_compile_definitions(pipeline_tests PRIVATE LIVGO_LIO_LOG="${LIVGO_LIO_LOG}")
 add_dependencies(pipeline_tests livgo)

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <variant>
 
-#include "core/config.hpp"
 #include "estimator/esikf/state.hpp"
 #include "estimator/estimator.hpp"
 #include "ingest/merged_stream.hpp"
@@ -26,10 +25,7 @@ const Log& campus_log() {
   static const Log log = [] {
     Log l;
     const std::string dir = test::lio_log_dir();
-    Config config = Config::load_file(dir + "/livgo.yaml");
-    pipeline::MapOptions all;
-    all.for_each_section([&](const char* name, auto& s) { config.read(name, s); });
-    l.options = all.estimator;
+    l.options = pipeline::load_map_options(dir + "/livgo.yaml").estimator;
     ingest::MergedStream stream;
     stream.add(std::make_unique<ingest::RosbagSource>(
         dir + "/log.bag", ingest::RosbagSourceOptions::from_rig(l.options.rig)));

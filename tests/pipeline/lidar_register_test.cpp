@@ -52,7 +52,8 @@ TEST(LidarRegister, CliPrintsTheTransform) {
                                  test::shared_data("lidar/scan_pair/source.ply") + " --target " +
                                  test::shared_data("lidar/scan_pair/target.ply"));
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("converged"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" rounds, converged;"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("NOT converged"), std::string::npos) << r.output;
 }
 
 std::string temp_path(const std::string& name) {

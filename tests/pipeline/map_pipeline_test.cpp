@@ -23,11 +23,7 @@ fs::path scratch(const std::string& name) {
 }
 
 pipeline::MapOptions options_for(const std::string& log_dir) {
-  Config config = Config::load_file(log_dir + "/livgo.yaml");
-  pipeline::MapOptions options;
-  options.for_each_section([&](const char* name, auto& s) { config.read(name, s); });
-  config.check_all_sections_read();
-  return options;
+  return pipeline::load_map_options(log_dir + "/livgo.yaml");
 }
 
 TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
@@ -85,11 +81,10 @@ TEST(MapPipeline, GnssSwitchIsReportedNotIgnored) {
 
 TEST(MapPipeline, M3dgrPresetsAreCompleteConfigurations) {
   for (const char* name : {"m3dgr_avia.yaml", "m3dgr_mid360.yaml", "example.yaml"}) {
-    Config config = Config::load_file(std::string(LIVGO_SOURCE_DIR) + "/config/" + name);
-    config.ignore_section("log");
     pipeline::MapOptions options;
-    options.for_each_section([&](const char* section, auto& s) { config.read(section, s); });
-    EXPECT_NO_THROW(config.check_all_sections_read()) << name;
+    EXPECT_NO_THROW(options = pipeline::load_map_options(std::string(LIVGO_SOURCE_DIR) +
+                                                         "/config/" + name))
+        << name;
     if (std::string(name) != "example.yaml") {
       EXPECT_EQ(options.estimator.voxel_map.voxel_size, 0.5) << name;
       EXPECT_EQ(options.estimator.voxel_map.max_layer, 2) << name;
@@ -117,8 +112,8 @@ TEST(MapPipeline, MissingBagFailsBeforeAnyOutput) {
 TEST(MapPipeline, WrongLidarTopicIsNamed) {
   LIVGO_REQUIRE_LIO_LOG();
   const std::string log = test::lio_log_dir();
-  auto options = options_for(log);
-  options.estimator.rig.topics.lidar = "/no/such/topic";
+  const auto options = pipeline::load_map_options(log + "/livgo.yaml",
+                                                  {"rig.topics.lidar=/no/such/topic"});
   const fs::path out = scratch("wrong_topic");
   pipeline::MapRequest request;
   request.bag_path = log + "/log.bag";
