@@ -1,0 +1,77 @@
+#include "estimator/gnss/satellite_geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace livgo::gnss {
+
+namespace {
+constexpr double kSagnacFactor = rtk::kEarthRotationRate / kSpeedOfLight;
+}  // namespace
+
+std::optional<SatelliteAtTransmission> satellite_at_transmission(const rtk::Navigation& navigation,
+                                                                 SatelliteId sat,
+                                                                 Time receive_time_tag,
+                                                                 double pseudorange_m,
+                                                                 int clock_iterations) {
+  if (!std::isfinite(pseudorange_m) || pseudorange_m <= 0.0) return std::nullopt;
+  // Signal time on the satellite's clock; the satellite clock is evaluated there first, as
+  // ephclk does, then the state at the corrected GPST instant.
+  const Time signal_time = receive_time_tag.add_seconds(-pseudorange_m / kSpeedOfLight);
+  Time transmit_time = signal_time;
+  for (int i = 0; i < std::max(1, clock_iterations); ++i) {
+    const std::optional<rtk::SatelliteState> clock =
+        rtk::satellite_state(navigation, sat, transmit_time, receive_time_tag);
+    if (!clock) return std::nullopt;
+    transmit_time = signal_time.add_seconds(-clock->clock_bias_s);
+  }
+  const std::optional<rtk::SatelliteState> state =
+      rtk::satellite_state(navigation, sat, transmit_time, receive_time_tag);
+  if (!state) return std::nullopt;
+  SatelliteAtTransmission out;
+  out.transmit_time = transmit_time;
+  out.state = *state;
+  return out;
+}
+
+std::optional<LineOfSight> line_of_sight(const Eigen::Vector3d& satellite_ecef,
+                                         const Eigen::Vector3d& receiver_ecef) {
+  LineOfSight out;
+  out.range_m = rtk::geometric_range_m(satellite_ecef, receiver_ecef, &out.unit);
+  if (out.range_m <= 0.0) return std::nullopt;
+  out.look = rtk::azimuth_elevation(receiver_ecef, satellite_ecef);
+  return out;
+}
+
+double sagnac_range_m(const Eigen::Vector3d& satellite_ecef, const Eigen::Vector3d& receiver_ecef) {
+  return (satellite_ecef - receiver_ecef).norm() +
+         kSagnacFactor *
+             (satellite_ecef.x() * receiver_ecef.y() - satellite_ecef.y() * receiver_ecef.x());
+}
+
+Eigen::RowVector3d range_gradient(const Eigen::Vector3d& satellite_ecef,
+                                  const Eigen::Vector3d& receiver_ecef) {
+  const Eigen::Vector3d unit = (satellite_ecef - receiver_ecef).normalized();
+  return Eigen::RowVector3d(-unit.x() - kSagnacFactor * satellite_ecef.y(),
+                            -unit.y() + kSagnacFactor * satellite_ecef.x(), -unit.z());
+}
+
+double sagnac_range_rate_mps(const Eigen::Vector3d& satellite_ecef,
+                             const Eigen::Vector3d& satellite_velocity_ecef,
+                             const Eigen::Vector3d& receiver_ecef,
+                             const Eigen::Vector3d& receiver_velocity_ecef) {
+  const Eigen::Vector3d unit = (satellite_ecef - receiver_ecef).normalized();
+  const Eigen::Vector3d& rs = satellite_ecef;
+  const Eigen::Vector3d& vs = satellite_velocity_ecef;
+  const Eigen::Vector3d& rr = receiver_ecef;
+  const Eigen::Vector3d& vr = receiver_velocity_ecef;
+  return unit.dot(vs - vr) +
+         kSagnacFactor * (vs.x() * rr.y() + rs.x() * vr.y() - vs.y() * rr.x() - rs.y() * vr.x());
+}
+
+Eigen::RowVector3d range_rate_velocity_gradient(const Eigen::Vector3d& satellite_ecef,
+                                                const Eigen::Vector3d& receiver_ecef) {
+  return range_gradient(satellite_ecef, receiver_ecef);
+}
+
+}  // namespace livgo::gnss
