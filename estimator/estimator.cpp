@@ -121,10 +121,12 @@ void Estimator::feed_imu(const ImuSample& sample) {
     if (auto init = initializer_.add(sample)) {
       state_ = init->state;
       covariance_ = init->covariance;
-      last_imu_ = sample;
+      last_imu_ = init->sample_at_state;
+      // Initialised on a static prefix: propagate through the rest of the window.
+      imu_buffer_.assign(init->later_samples.begin(), init->later_samples.end());
       have_last_imu_ = true;
       initialized_ = true;
-      events_.push_back("initialised at " + sample.t.to_iso_gpst() + ": " + init->summary);
+      events_.push_back("initialised at " + state_.t.to_iso_gpst() + ": " + init->summary);
     }
     // Scans that ended before the initial state cannot be used.
     while (!scans_.empty() && initialized_ && scans_.front().end() <= state_.t) {
@@ -255,7 +257,6 @@ void Estimator::process_scan(const LidarScan& scan) {
 
   auto t0 = Clock::now();
   const std::vector<lidar::ScanPoint> valid = lidar::valid_points(scan, options_.lidar);
-  const std::vector<lidar::ScanPoint> used = lidar::select_points(valid, options_.lidar);
   r.timings.preprocess_ms = ms_since(t0);
 
   t0 = Clock::now();
@@ -273,6 +274,32 @@ void Estimator::process_scan(const LidarScan& scan) {
   }
   const Eigen::Matrix3d predicted_R = state_.R;
   const Eigen::Vector3d predicted_p = state_.p;
+
+  // Every valid return is undistorted once (the output cloud needs them all); the update's
+  // subset is then chosen on a grid shifted at random every scan (see preprocess.hpp).
+  t0 = Clock::now();
+  const std::vector<Eigen::Vector3d> all_body =
+      lidar::undistort(valid, scan.start, motion, predicted_R, predicted_p, imu_T_lidar_);
+  r.timings.undistort_ms = ms_since(t0);
+
+  t0 = Clock::now();
+  std::vector<Eigen::Vector3d> predicted_world;
+  predicted_world.reserve(all_body.size());
+  for (const auto& b : all_body) predicted_world.push_back(predicted_R * b + predicted_p);
+  const std::vector<size_t> used = lidar::select_indices(
+      predicted_world, options_.lidar,
+      lidar::random_grid_offset(scans_processed_++, options_.lidar.downsample_voxel_m));
+  std::vector<Eigen::Vector3d> body, lidar_points;
+  body.reserve(used.size());
+  lidar_points.reserve(used.size());
+  for (const size_t i : used) {
+    body.push_back(all_body[i]);
+    lidar_points.push_back(valid[i].position);
+  }
+  const std::vector<Eigen::Matrix3d> body_cov =
+      lidar::imu_frame_covariances(lidar_points, imu_T_lidar_.linear(), options_.lidar_update);
+  r.timings.preprocess_ms += ms_since(t0);
+
   r.points_used = used.size();
   if (static_cast<int>(used.size()) < options_.limits.min_points) {
     r.status = FrameStatus::imu_only;
@@ -286,16 +313,6 @@ void Estimator::process_scan(const LidarScan& scan) {
     results_.push_back(std::move(r));
     return;
   }
-
-  t0 = Clock::now();
-  const std::vector<Eigen::Vector3d> body =
-      lidar::undistort(used, scan.start, motion, predicted_R, predicted_p, imu_T_lidar_);
-  std::vector<Eigen::Vector3d> lidar_points;
-  lidar_points.reserve(used.size());
-  for (const auto& p : used) lidar_points.push_back(p.position);
-  const std::vector<Eigen::Matrix3d> body_cov =
-      lidar::imu_frame_covariances(lidar_points, imu_T_lidar_.linear(), options_.lidar_update);
-  r.timings.undistort_ms = ms_since(t0);
 
   t0 = Clock::now();
   if (!map_started_) {
@@ -354,8 +371,6 @@ void Estimator::process_scan(const LidarScan& scan) {
 
   // The output cloud: every valid return, undistorted like `body` (relative to the
   // propagated scan-end pose) and placed in G with the posterior.
-  const std::vector<Eigen::Vector3d> all_body =
-      lidar::undistort(valid, scan.start, motion, predicted_R, predicted_p, imu_T_lidar_);
   r.points_world.reserve(all_body.size());
   r.intensities.reserve(all_body.size());
   for (size_t i = 0; i < all_body.size(); ++i) {

@@ -163,6 +163,7 @@ class Estimator {
   Time last_sliding_;
 
   std::deque<ImuSample> imu_buffer_;  // samples after state_.t
+  uint64_t scans_processed_ = 0;      // seeds the downsample grid's offset
   std::deque<LidarScan> scans_;       // waiting for IMU to cover their end
   std::deque<FrameResult> results_;
   std::vector<std::string> events_;

@@ -1,6 +1,7 @@
 #include "estimator/esikf/iterated_update.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 namespace livgo::esikf {
@@ -18,16 +19,49 @@ namespace {
 struct NormalEquations {
   Covariance HtVH = Covariance::Zero();
   ErrorVector HtVr = ErrorVector::Zero();
+  Covariance raw_HtVH = Covariance::Zero();  // before weak directions were dropped
+  int dropped = 0;
 };
+
+// In scaled coordinates y = S x the information is S^-1 A S^-1 = U L U^T. Keeping only the
+// eigen-directions Q = U_s U_s^T with eigenvalue >= floor gives, back in x, A' = P^T A P and
+// b' = P^T b with P = S^-1 Q S.
+int drop_weak_directions(const Linearization& lin, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  const int k = static_cast<int>(A.rows());
+  const Eigen::VectorXd scale =
+      lin.column_scale.size() == k ? lin.column_scale : Eigen::VectorXd::Ones(k);
+  const Eigen::MatrixXd scaled = scale.cwiseInverse().asDiagonal() * A *
+                                 scale.cwiseInverse().asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
+  if (eig.info() != Eigen::Success) return 0;
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(k, k);
+  int dropped = 0;
+  for (int i = 0; i < k; ++i) {
+    if (eig.eigenvalues()[i] >= lin.min_information) {
+      Q += eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose();
+    } else {
+      ++dropped;
+    }
+  }
+  if (dropped == 0) return 0;
+  const Eigen::MatrixXd P = scale.cwiseInverse().asDiagonal() * Q * scale.asDiagonal();
+  A = P.transpose() * A * P;
+  b = P.transpose() * b;
+  return dropped;
+}
 
 // Accumulates H^T V^-1 H and H^T V^-1 r over the touched columns only: LiDAR touches 6 of 23.
 NormalEquations normal_equations(const Linearization& lin) {
   const int k = static_cast<int>(lin.columns.size());
   const Eigen::VectorXd w = lin.variance.cwiseInverse();
   const Eigen::MatrixXd Hw = lin.jacobian.transpose() * w.asDiagonal();  // k x m
-  const Eigen::MatrixXd HtVH = Hw * lin.jacobian;
-  const Eigen::VectorXd HtVr = Hw * lin.residual;
+  Eigen::MatrixXd HtVH = Hw * lin.jacobian;
+  Eigen::VectorXd HtVr = Hw * lin.residual;
   NormalEquations n;
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b < k; ++b) n.raw_HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
+  }
+  if (lin.min_information > 0.0) n.dropped = drop_weak_directions(lin, HtVH, HtVr);
   for (int a = 0; a < k; ++a) {
     n.HtVr[lin.columns[a]] += HtVr[a];
     for (int b = 0; b < k; ++b) n.HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
@@ -83,9 +117,11 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
     const ErrorVector offset = J_inv * dx;  // where the prior mean lies, seen from the iterate
 
     const NormalEquations ne = normal_equations(lin);
-    result.information = ne.HtVH;
+    result.information = ne.raw_HtVH;
+    result.dropped_directions = ne.dropped;
     ErrorVector step;
-    if (lin.rows() > idx::dim) {
+    // Weak directions can only be dropped from the information, so that form is used then.
+    if (lin.rows() > idx::dim || lin.min_information > 0.0) {
       // Information form: (P^-1 + H^T V^-1 H) d = H^T V^-1 r - P^-1 offset.
       const Covariance P_inv = P_it.ldlt().solve(Covariance::Identity());
       const Covariance A = P_inv + ne.HtVH;

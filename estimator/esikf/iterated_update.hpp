@@ -18,6 +18,15 @@ struct Linearization {
   Eigen::MatrixXd jacobian;  // rows x columns.size(): d h(x (+) d) / d d at d = 0
   std::vector<int> columns;  // error-state indices, see state.hpp
   Eigen::VectorXd variance;
+  // Weak directions. A model whose rows share errors (LiDAR points matched to planes fitted
+  // from the same noisy map) claims information it does not have where its geometry is weak:
+  // flat ground "observes" horizontal position through plane tilts that are only noise, and
+  // the filter, trusting it frame after frame, drags its velocity. When min_information > 0,
+  // eigen-directions of H^T V^-1 H (over `columns`, each column multiplied by column_scale so
+  // that all are in comparable units) with eigenvalue below it carry no information: the
+  // update leaves the prior alone there (Zhang et al. 2016, "solution remapping").
+  double min_information = 0.0;
+  Eigen::VectorXd column_scale;  // empty: all 1
 
   int rows() const { return static_cast<int>(residual.size()); }
 };
@@ -47,9 +56,10 @@ struct UpdateResult {
   bool converged = false;
   int iterations = 0;
   int rows = 0;           // measurements in the last linearisation
-  // H^T V^-1 H of the last linearisation (the update's information on each state column):
-  // the degeneracy measure reads its pose blocks.
+  // H^T V^-1 H of the last linearisation (the update's information on each state column),
+  // before weak directions are dropped: the degeneracy measure reads its pose blocks.
   Covariance information = Covariance::Zero();
+  int dropped_directions = 0;  // weak directions left to the prior in the last iteration
 };
 
 UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,

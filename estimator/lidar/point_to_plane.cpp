@@ -14,6 +14,10 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
   s.field("range_sigma_m", range_sigma_m, "LiDAR range noise, m");
   s.field("bearing_sigma_rad", bearing_sigma_rad, "LiDAR bearing noise, rad");
   s.field("min_variance_m2", min_variance_m2, "floor of a point-to-plane residual variance");
+  s.field("min_information", min_information,
+          "pose directions with less scan information than this (m^-2) follow the IMU, 0: off");
+  s.field("rotation_scale_m", rotation_scale_m,
+          "rotation information is counted at this lever, m (rad -> m)");
   s.field("threads", threads, "threads for the plane association");
 }
 
@@ -81,6 +85,10 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   const int m = static_cast<int>(matches_.size());
   if (m == 0) return false;
   out.columns = {rot, rot + 1, rot + 2, pos, pos + 1, pos + 2};
+  out.min_information = options_.min_information;
+  out.column_scale.resize(6);
+  out.column_scale << options_.rotation_scale_m, options_.rotation_scale_m,
+      options_.rotation_scale_m, 1.0, 1.0, 1.0;
   out.residual.resize(m);
   out.jacobian.resize(m, 6);
   out.variance.resize(m);

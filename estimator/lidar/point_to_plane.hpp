@@ -18,6 +18,12 @@ struct PointToPlaneOptions {
   double range_sigma_m = 0.02;         // along the ray (FAST-LIVO2 Avia: ranging_cov 0.04)
   double bearing_sigma_rad = 0.0017;   // across it (0.1 deg)
   double min_variance_m2 = 1e-6;       // floor of a residual's variance
+  // Pose directions where the scan's information (m^-2; rotation counted as the motion of a
+  // point rotation_scale_m away) is below this are left to the IMU (see Linearization). On
+  // the simulator's flat `open` ground the horizontal information is 1-300 m^-2 and pure
+  // artefact; well-structured frames have 1e4-1e6 in every direction.
+  double min_information = 1000.0;
+  double rotation_scale_m = 10.0;
   int threads = 2;                     // for the plane association (the costly part)
   void bind(ConfigSection& s);
 };

@@ -21,33 +21,82 @@ struct VoxelKey {
 };
 struct VoxelKeyHash {
   size_t operator()(const VoxelKey& k) const {
-    return static_cast<size_t>((k.x * 73856093) ^ (k.y * 19349663) ^ (k.z * 83492791));
+    // Unsigned: the signed products overflow, which is undefined behaviour.
+    const auto u = [](int64_t v) { return static_cast<uint64_t>(v); };
+    return static_cast<size_t>((u(k.x) * 73856093u) ^ (u(k.y) * 19349663u) ^ (u(k.z) * 83492791u));
   }
 };
 
+// splitmix64: a cheap, well-mixed hash, used as a deterministic "random" draw per return.
+uint64_t mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Of `candidates` (indices into positions), one per voxel: the one with the smallest draw.
+// Nearest-to-centre or first-in-time would make the choice depend on where the return lies in
+// the grid, which is the pattern the header warns about.
+std::vector<size_t> one_per_voxel(const std::vector<Eigen::Vector3d>& positions,
+                                  const std::vector<size_t>& candidates, double voxel_m,
+                                  const Eigen::Vector3d& grid_offset) {
+  std::unordered_map<VoxelKey, std::pair<size_t, uint64_t>, VoxelKeyHash> chosen;
+  chosen.reserve(candidates.size());
+  for (const size_t i : candidates) {
+    const Eigen::Vector3d cell = ((positions[i] + grid_offset) / voxel_m).array().floor();
+    const VoxelKey key{static_cast<int64_t>(cell.x()), static_cast<int64_t>(cell.y()),
+                       static_cast<int64_t>(cell.z())};
+    const uint64_t draw = mix(i);
+    auto [it, inserted] = chosen.try_emplace(key, i, draw);
+    if (!inserted && draw < it->second.second) it->second = {i, draw};
+  }
+  std::vector<size_t> keep;
+  keep.reserve(chosen.size());
+  for (const auto& entry : chosen) keep.push_back(entry.second.first);
+  std::sort(keep.begin(), keep.end());
+  return keep;
+}
+
+std::vector<ScanPoint> subset(const std::vector<ScanPoint>& points,
+                              const std::vector<size_t>& indices) {
+  std::vector<ScanPoint> out;
+  out.reserve(indices.size());
+  for (const size_t i : indices) out.push_back(points[i]);
+  return out;
+}
+
+std::vector<Eigen::Vector3d> positions_of(const std::vector<ScanPoint>& points) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(points.size());
+  for (const auto& p : points) out.push_back(p.position);
+  return out;
+}
+
 }  // namespace
+
+Eigen::Vector3d random_grid_offset(uint64_t seed, double voxel_m) {
+  const auto unit = [](uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; };
+  return voxel_m * Eigen::Vector3d(unit(mix(3 * seed)), unit(mix(3 * seed + 1)),
+                                   unit(mix(3 * seed + 2)));
+}
+
+std::vector<size_t> select_indices(const std::vector<Eigen::Vector3d>& positions,
+                                   const PreprocessOptions& options,
+                                   const Eigen::Vector3d& grid_offset) {
+  const size_t stride = static_cast<size_t>(std::max(1, options.point_stride));
+  std::vector<size_t> strided;
+  strided.reserve(positions.size() / stride + 1);
+  for (size_t i = 0; i < positions.size(); i += stride) strided.push_back(i);
+  if (!(options.downsample_voxel_m > 0.0)) return strided;
+  return one_per_voxel(positions, strided, options.downsample_voxel_m, grid_offset);
+}
 
 std::vector<ScanPoint> voxel_downsample(const std::vector<ScanPoint>& points, double voxel_m) {
   if (!(voxel_m > 0.0)) return points;
-  // voxel -> (index of the best point, its squared distance to the voxel centre)
-  std::unordered_map<VoxelKey, std::pair<size_t, double>, VoxelKeyHash> best;
-  best.reserve(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d cell = (points[i].position / voxel_m).array().floor();
-    const VoxelKey key{static_cast<int64_t>(cell.x()), static_cast<int64_t>(cell.y()),
-                       static_cast<int64_t>(cell.z())};
-    const double d2 = (points[i].position - (cell.array() + 0.5).matrix() * voxel_m).squaredNorm();
-    auto [it, inserted] = best.try_emplace(key, i, d2);
-    if (!inserted && d2 < it->second.second) it->second = {i, d2};
-  }
-  std::vector<size_t> keep;
-  keep.reserve(best.size());
-  for (const auto& entry : best) keep.push_back(entry.second.first);
-  std::sort(keep.begin(), keep.end());
-  std::vector<ScanPoint> out;
-  out.reserve(keep.size());
-  for (size_t i : keep) out.push_back(points[i]);
-  return out;
+  std::vector<size_t> all(points.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return subset(points, one_per_voxel(positions_of(points), all, voxel_m, Eigen::Vector3d::Zero()));
 }
 
 std::vector<ScanPoint> valid_points(const LidarScan& scan, const PreprocessOptions& options,
@@ -86,16 +135,7 @@ std::vector<ScanPoint> valid_points(const LidarScan& scan, const PreprocessOptio
 
 std::vector<ScanPoint> select_points(const std::vector<ScanPoint>& valid,
                                      const PreprocessOptions& options) {
-  const size_t stride = static_cast<size_t>(std::max(1, options.point_stride));
-  std::vector<ScanPoint> strided;
-  const std::vector<ScanPoint>* input = &valid;
-  if (stride > 1) {
-    strided.reserve(valid.size() / stride + 1);
-    for (size_t i = 0; i < valid.size(); i += stride) strided.push_back(valid[i]);
-    input = &strided;
-  }
-  // voxel_downsample keeps input order, so the result stays time-sorted.
-  return voxel_downsample(*input, options.downsample_voxel_m);
+  return subset(valid, select_indices(positions_of(valid), options, Eigen::Vector3d::Zero()));
 }
 
 std::vector<ScanPoint> preprocess(const LidarScan& scan, const PreprocessOptions& options,

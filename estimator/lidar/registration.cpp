@@ -40,7 +40,11 @@ RegistrationResult register_scan(const std::vector<Eigen::Vector3d>& source,
                                  const Eigen::Isometry3d& initial_target_T_source,
                                  const RegistrationOptions& options,
                                  const VoxelMapOptions& map_options,
-                                 const PointToPlaneOptions& noise) {
+                                 const PointToPlaneOptions& point_options) {
+  // Without an IMU there is nothing better to follow in a weak direction than the data: the
+  // odometry's weak-direction rule (PointToPlaneOptions::min_information) does not apply.
+  PointToPlaneOptions noise = point_options;
+  noise.min_information = 0.0;
   RegistrationResult result;
   VoxelMap map(map_options);
   {

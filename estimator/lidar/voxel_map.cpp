@@ -127,6 +127,8 @@ void VoxelMapOptions::bind(ConfigSection& s) {
   s.field("sigma_gate", sigma_gate, "match gate on |distance| in sigmas of its variance");
   s.field("extent_sigma", extent_sigma,
           "a match must project within this many sigmas of the plane's in-plane spread");
+  s.field("neighbours_always", neighbours_always,
+          "search face-neighbour voxels even when the own voxel has a plane");
 }
 
 std::size_t VoxelKeyHash::operator()(const VoxelKey& k) const noexcept {
@@ -330,6 +332,7 @@ std::optional<PlaneMatch> VoxelMap::match(const Eigen::Vector3d& position,
     if (it != roots_.end()) it->second->search(position, covariance, options_, best);
   };
   search_root(*key);
+  if (best.likelihood >= 0.0 && !options_.neighbours_always) return best.match;
 
   // A point near a face may belong to the plane of the next voxel (the plane's points ended at
   // the boundary but the surface goes on).

@@ -35,6 +35,11 @@ struct VoxelMapOptions {
   double map_radius_m = 200.0;    // remove_far_from() drops root voxels farther than this
   double sigma_gate = 3.0;        // match accepts |distance| < sigma_gate * sqrt(variance)
   double extent_sigma = 3.0;      // and its projection within this many sigmas of the points
+  // Face-neighbour roots are searched always and the most likely plane kept (true), or only
+  // when the point's own root has no acceptable plane (false, FAST-LIVO2's rule). The
+  // fallback makes associations flip between rounds: `livgo lidar register` on the real scan
+  // pair then stops converging (30 rounds, against 19).
+  bool neighbours_always = true;
 
   // layer_min_points goes through ConfigSection's list of numbers (there is no std::vector<int>
   // field); values must be whole numbers.

@@ -214,6 +214,50 @@ TEST(IteratedUpdate, InformationFormAgreesWithCovarianceForm) {
   EXPECT_LT((Pa - Pb).norm(), 1e-9);
 }
 
+// Position measured strongly in z and weakly in x (a flat floor whose plane fits are slightly
+// tilted): below min_information the weak direction must be left to the prior.
+class WeakDirectionModel : public MeasurementModel {
+ public:
+  WeakDirectionModel(double floor) : floor_(floor) {}
+  bool linearize(const State& x, bool, Linearization& out) override {
+    out.columns = {idx::pos, idx::pos + 1, idx::pos + 2};
+    out.residual.resize(2);
+    out.jacobian = Eigen::MatrixXd::Zero(2, 3);
+    out.variance.resize(2);
+    out.jacobian(0, 2) = 1.0;  // z = 0.5, information 1e4
+    out.residual[0] = 0.5 - x.p.z();
+    out.variance[0] = 1e-4;
+    out.jacobian(1, 0) = 1.0;  // x = 2, information 10
+    out.residual[1] = 2.0 - x.p.x();
+    out.variance[1] = 0.1;
+    out.min_information = floor_;
+    return true;
+  }
+  double floor_;
+};
+
+TEST(IteratedUpdate, WeakDirectionsAreLeftToThePrior) {
+  for (const double floor : {0.0, 100.0}) {
+    State x;
+    Covariance P = Covariance::Identity();
+    WeakDirectionModel model(floor);
+    const UpdateResult r = iterated_update(x, P, model, IteratedUpdateOptions{});
+    ASSERT_TRUE(r.applied);
+    EXPECT_NEAR(x.p.z(), 0.5, 1e-3);
+    // The information reported for the degeneracy measure is the model's, weak part included.
+    EXPECT_NEAR(r.information(idx::pos, idx::pos), 10.0, 1e-9);
+    if (floor > 0.0) {
+      EXPECT_EQ(r.dropped_directions, 2);  // x (10) and y (0) are below 100
+      EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
+      EXPECT_NEAR(P(idx::pos, idx::pos), 1.0, 1e-12);
+    } else {
+      EXPECT_EQ(r.dropped_directions, 0);
+      EXPECT_NEAR(x.p.x(), 2.0 * 10.0 / 11.0, 1e-6);
+      EXPECT_LT(P(idx::pos, idx::pos), 0.1);
+    }
+  }
+}
+
 // Ranges from beacons to three points fixed on the body: nonlinear in position and rotation,
 // and (with three non-collinear points) observable in all six pose degrees of freedom.
 class RangeModel : public MeasurementModel {
@@ -331,6 +375,34 @@ TEST(ImuInitializer, MovingStartIsDetectedAndWidensVelocity) {
   EXPECT_FALSE(result->static_start);
   EXPECT_GT(result->covariance(idx::vel, idx::vel), 1.0);
   EXPECT_EQ(result->state.gyro_bias, Eigen::Vector3d::Zero());
+}
+
+TEST(ImuInitializer, UsesTheStaticPrefixOfAWindowThatStartsMoving) {
+  // Still for 0.3 s, then accelerating forward (a UAV's take-off roll): the mean over the whole
+  // window would tilt gravity by the acceleration; the static prefix does not.
+  ImuInitializer init(ImuInitOptions{});
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 0.005);
+  const Eigen::Vector3d bg(0.002, -0.001, 0.0015);
+  std::optional<ImuInitResult> result;
+  for (int i = 0; i < 400 && !result; ++i) {
+    const double t = i * 0.005;
+    ImuSample s;
+    s.t = Time::from_ns(i * 5000000LL);
+    s.gyro = bg + Eigen::Vector3d(n(rng), n(rng), n(rng)) * 0.1;
+    const double forward = t < 0.3 ? 0.0 : std::min(3.0, 10.0 * (t - 0.3));
+    s.accel = Eigen::Vector3d(forward, 0.0, 9.81) + Eigen::Vector3d(n(rng), n(rng), n(rng));
+    result = init.add(s);
+  }
+  ASSERT_TRUE(result);
+  EXPECT_TRUE(result->static_start) << result->summary;
+  EXPECT_LE(result->state.t.ns(), Time::from_ns(300000000LL).ns());
+  EXPECT_FALSE(result->later_samples.empty());
+  EXPECT_EQ(result->sample_at_state.t, result->state.t);
+  EXPECT_LT(result->later_samples.front().t.ns() - result->state.t.ns(), 5000001LL);
+  // Level: the specific force of the prefix is (0, 0, g).
+  EXPECT_LT((result->state.R * Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ()).norm(), 2e-3);
+  EXPECT_LT((result->state.gyro_bias - bg).norm(), 2e-4);
 }
 
 TEST(ImuInitializer, IgnoresNonFiniteSamples) {

@@ -46,9 +46,41 @@ TEST(Preprocess, VoxelDownsampleKeepsOneRealPointPerVoxel) {
   pts.push_back({Eigen::Vector3d(3.1, 0.1, 0.1), 0.5, 0.f});
   const auto out = voxel_downsample(pts, 1.0);
   ASSERT_EQ(out.size(), 2u);
-  // The kept point of the first voxel is the one nearest its centre (0.5, 0.5, 0.5).
-  EXPECT_NEAR(out[0].position.x(), 0.45, 1e-12);
-  EXPECT_NEAR(out[0].time_offset_s, 0.009, 1e-12);
+  // A real input point with its own time, and the survivors stay in input (time) order.
+  bool found = false;
+  for (const auto& p : pts) found = found || (p.position == out[0].position && p.time_offset_s == out[0].time_offset_s);
+  EXPECT_TRUE(found);
+  EXPECT_LT(out[0].time_offset_s, out[1].time_offset_s);
+}
+
+TEST(Preprocess, DownsampleChoiceDoesNotFavourTheVoxelCentre) {
+  // Nearest-to-centre selection snaps every scan to the same sensor-frame pattern (the
+  // stand-still bias, see preprocess.hpp). Over many voxels holding a uniform spread of
+  // returns, the kept ones must be spread like the input, not bunched at the centres.
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> positions;
+  for (int v = 0; v < 400; ++v)
+    for (int k = 0; k < 20; ++k) positions.emplace_back(v + u(rng), u(rng), u(rng));
+  PreprocessOptions o;
+  o.downsample_voxel_m = 1.0;
+  const std::vector<size_t> keep = select_indices(positions, o, Eigen::Vector3d::Zero());
+  ASSERT_EQ(keep.size(), 400u);
+  double mean_distance = 0.0;
+  for (size_t i : keep) {
+    const Eigen::Vector3d p = positions[i];
+    const Eigen::Vector3d centre(std::floor(p.x()) + 0.5, 0.5, 0.5);
+    mean_distance += (p - centre).norm() / keep.size();
+  }
+  // Uniform in a unit cube: mean distance to the centre 0.48; nearest of 20: about 0.2.
+  EXPECT_GT(mean_distance, 0.42);
+  EXPECT_LT(mean_distance, 0.54);
+  // A shifted grid gives another choice (the estimator shifts it every scan).
+  const std::vector<size_t> shifted =
+      select_indices(positions, o, random_grid_offset(1, o.downsample_voxel_m));
+  EXPECT_NE(keep, shifted);
+  const Eigen::Vector3d offset = random_grid_offset(7, 0.4);
+  EXPECT_TRUE((offset.array() >= 0.0).all() && (offset.array() < 0.4).all());
 }
 
 TEST(Undistortion, MovesPointsToScanEndExactlyForConstantMotion) {

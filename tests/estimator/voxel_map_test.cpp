@@ -346,9 +346,30 @@ TEST(VoxelMap, MatchLooksAcrossANearFace) {
   EXPECT_EQ(map.root_voxel_count(), 4u);
 }
 
+TEST(VoxelMap, FaceNeighboursCanBeOnlyAFallback) {
+  VoxelMapOptions o;
+  o.voxel_size = 1.0;
+  o.neighbours_always = false;
+  VoxelMap map(o);
+  std::mt19937 rng(10);
+  map.insert(floor_patch({0.01, 0.01, 0.5}, 0.98, 400, rng));
+  map.insert(floor_patch({1.01, 0.01, 0.52}, 0.98, 400, rng));  // a 2 cm step at x = 1
+  // The own root has an acceptable plane: it is used, although the neighbour's fits better.
+  const auto m = map.match({1.1, 0.5, 0.501}, isotropic(0.02));
+  ASSERT_TRUE(m.has_value());
+  EXPECT_NEAR(m->center.z(), 0.52, 0.002);
+  // Without a plane in the own root, the neighbour's is found.
+  VoxelMap lone(o);
+  lone.insert(floor_patch({0.01, 0.01, 0.5}, 0.98, 400, rng));
+  const auto fallback = lone.match({1.1, 0.5, 0.501}, isotropic(0.02));
+  ASSERT_TRUE(fallback.has_value());
+  EXPECT_NEAR(fallback->center.z(), 0.5, 0.002);
+}
+
 TEST(VoxelMap, MatchPicksTheMostLikelyPlane) {
   VoxelMapOptions o;
   o.voxel_size = 1.0;
+  ASSERT_TRUE(o.neighbours_always);  // the default
   VoxelMap map(o);
   std::mt19937 rng(10);
   map.insert(floor_patch({0.01, 0.01, 0.5}, 0.98, 400, rng));

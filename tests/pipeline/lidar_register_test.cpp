@@ -38,7 +38,8 @@ TEST(LidarRegister, RealScanPairRecoversReference) {
   const double translation_m = error.translation().norm();
   const double rotation_deg = so3::log(error.linear()).norm() * 180.0 / M_PI;
   std::cout << "scan pair: translation error " << translation_m << " m, rotation error "
-            << rotation_deg << " deg, " << r.matched << " matches, rms " << r.rms_m << " m\n";
+            << rotation_deg << " deg, " << r.matched << " matches, rms " << r.rms_m << " m, "
+            << r.rounds << " rounds\n";
   EXPECT_TRUE(r.converged);
   EXPECT_LT(translation_m, 0.03);
   // The issue asks for 0.1 deg; livgo gets about 0.2 (PCL's GICP 0.66 on the same pair). The

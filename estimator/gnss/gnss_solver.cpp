@@ -1,0 +1,165 @@
+#include "estimator/gnss/gnss_solver.hpp"
+
+#include <cmath>
+#include <map>
+
+namespace livgo::gnss {
+
+namespace {
+
+Eigen::Matrix3d enu_rotation(const geo::Geodetic& llh) {
+  return geo::rotation_enu_from_ecef(llh.latitude_deg, llh.longitude_deg);
+}
+
+void set_position(GnssSolution& s, const Eigen::Vector3d& ecef, const Eigen::Matrix3d& covariance) {
+  s.position_ecef = ecef;
+  s.llh = geo::ecef_to_geodetic(ecef);
+  const Eigen::Matrix3d R = enu_rotation(s.llh);
+  const Eigen::Matrix3d enu = R * covariance * R.transpose();
+  s.position_std_enu = enu.diagonal().cwiseMax(0.0).cwiseSqrt();
+}
+
+void set_velocity(GnssSolution& s, const Eigen::Vector3d& ecef) {
+  s.has_velocity = true;
+  s.velocity_ecef = ecef;
+  s.velocity_enu = enu_rotation(s.llh) * ecef;
+}
+
+void add_exclusions(ExclusionCounts& total, const ExclusionCounts& e) {
+  total.unsupported_system += e.unsupported_system;
+  total.no_signal += e.no_signal;
+  total.no_ephemeris += e.no_ephemeris;
+  total.unhealthy += e.unhealthy;
+  total.low_cn0 += e.low_cn0;
+  total.low_elevation += e.low_elevation;
+  total.raim += e.raim;
+  total.doppler_raim += e.doppler_raim;
+}
+
+}  // namespace
+
+const char* to_string(SolveMode mode) { return mode == SolveMode::spp ? "spp" : "filter"; }
+
+void GnssSolverOptions::bind(ConfigSection& s) {
+  s.field("mode", mode, EnumNames<SolveMode>{{"spp", SolveMode::spp}, {"filter", SolveMode::filter}},
+          "spp: per-epoch least squares; filter: EKF over position, velocity and clocks");
+  s.section("spp", spp);
+  s.section("filter", filter);
+}
+
+GnssSolution solution_from_spp(const SppSolution& spp) {
+  GnssSolution s;
+  s.t = spp.t;
+  s.mode = SolveMode::spp;
+  s.valid = spp.valid();
+  s.status = to_string(spp.status);
+  s.spp_exclusions = spp.exclusions;
+  const ExclusionCounts& e = spp.exclusions;
+  MeasurementCounts& code = s.counts[static_cast<size_t>(MeasurementType::pseudorange)];
+  code.masked = e.low_cn0 + e.low_elevation + e.unhealthy;
+  code.raim = e.raim;
+  code.unavailable = e.unsupported_system + e.no_signal + e.no_ephemeris;
+  s.num_rejected = code.rejected();
+  if (!s.valid) {
+    s.note = std::string("SPP: ") + s.status;
+    return s;
+  }
+  code.used = spp.num_used;
+  s.num_used = spp.num_used;
+  s.used_per_system = spp.used_per_system;
+  set_position(s, spp.position_ecef, spp.position_covariance);
+  s.clock_bias_m = spp.clock_bias_m;
+  s.clock_estimated = spp.clock_estimated;
+  if (spp.has_velocity) {
+    set_velocity(s, spp.velocity_ecef);
+    s.clock_drift_mps = spp.clock_drift_mps;
+    MeasurementCounts& doppler = s.counts[static_cast<size_t>(MeasurementType::doppler)];
+    for (const SppSatellite& sat : spp.satellites) doppler.used += sat.doppler_used ? 1 : 0;
+    doppler.raim = e.doppler_raim;
+  }
+  return s;
+}
+
+GnssSolution solution_from_filter(const FilterEpoch& epoch) {
+  GnssSolution s;
+  s.t = epoch.t;
+  s.mode = SolveMode::filter;
+  s.valid = epoch.valid();
+  s.status = to_string(epoch.status);
+  s.note = epoch.note;
+  s.spp_exclusions = epoch.spp.exclusions;
+  s.counts = epoch.counts;
+  for (const SatelliteOutcome& sat : epoch.satellites) {
+    const Outcome o = sat.of(MeasurementType::pseudorange);
+    if (o == Outcome::masked || o == Outcome::raim || o == Outcome::gate || o == Outcome::robust) {
+      ++s.num_rejected;
+    }
+  }
+  if (!s.valid) return s;
+  s.num_used = epoch.num_used;
+  s.used_per_system = epoch.used_per_system;
+  set_position(s, epoch.position_ecef, epoch.position_covariance);
+  set_velocity(s, epoch.velocity_ecef);
+  s.clock_bias_m = epoch.clock_bias_m;
+  s.clock_estimated = epoch.clock_estimated;
+  s.clock_drift_mps = epoch.clock_drift_mps;
+  return s;
+}
+
+GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
+                           const rtk::Navigation& navigation, const GnssSolverOptions& options,
+                           Progress* progress, const CancelToken* cancel) {
+  GnssSolveResult result;
+  GnssSolveSummary& summary = result.summary;
+  const size_t n = observations.epochs.size();
+  result.solutions.reserve(n);
+  if (progress) progress->begin_stage("gnss solve", 0.0, 1.0);
+  GnssFilter filter(navigation, options.spp, options.filter);
+  std::map<std::string, int> failures;  // epochs without a solution, by status
+  for (size_t i = 0; i < n; ++i) {
+    if (cancel) cancel->throw_if_cancelled();
+    const GnssEpoch& epoch = observations.epochs[i];
+    GnssSolution solution;
+    if (options.mode == SolveMode::spp) {
+      solution = solution_from_spp(solve_spp(epoch, navigation, options.spp));
+    } else {
+      const FilterEpoch e = filter.process(epoch);
+      solution = solution_from_filter(e);
+      if (e.clock_reset) ++summary.clock_resets;
+      // The SPP status says why the filter could not start (or restart).
+      if (!e.valid()) ++failures[e.spp.valid() ? solution.status : to_string(e.spp.status)];
+    }
+    if (options.mode == SolveMode::spp && !solution.valid) ++failures[solution.status];
+    ++summary.epochs;
+    summary.solutions += solution.valid ? 1 : 0;
+    add_exclusions(summary.spp_exclusions, solution.spp_exclusions);
+    for (size_t k = 0; k < 3; ++k) summary.counts[k].add(solution.counts[k]);
+    result.solutions.push_back(std::move(solution));
+    if (progress) progress->report(static_cast<double>(i + 1) / static_cast<double>(n));
+  }
+  summary.reinitializations = filter.reinitializations();
+
+  // Diagnoses a user can act on.
+  const ExclusionCounts& e = summary.spp_exclusions;
+  const int seen = e.no_ephemeris + e.unhealthy + e.low_cn0 + e.low_elevation + e.raim +
+                   e.no_signal + e.unsupported_system +
+                   summary.counts[static_cast<size_t>(MeasurementType::pseudorange)].accepted();
+  if (n > 0 && summary.solutions == 0 && e.no_ephemeris > 0 && e.no_ephemeris * 2 >= seen) {
+    summary.messages.push_back(
+        "no broadcast ephemeris matches the observations (" + observations.epochs.front().t.to_iso_gpst() +
+        " to " + observations.epochs.back().t.to_iso_gpst() +
+        " GPST): the navigation file is for another time or other satellites");
+  }
+  if (summary.epochs > summary.solutions) {
+    std::string text = std::to_string(summary.epochs - summary.solutions) + " of " +
+                       std::to_string(summary.epochs) + " epochs without a solution:";
+    for (const auto& [status, count] : failures) {
+      text += " " + status + " " + std::to_string(count);
+    }
+    summary.messages.push_back(text);
+  }
+  if (progress) progress->finish();
+  return result;
+}
+
+}  // namespace livgo::gnss
