@@ -3,6 +3,7 @@ find_package(CLI11 REQUIRED)
 add_library(livgo_cli STATIC cli.cpp config_command.cpp program_options.cpp
             ${PROJECT_SOURCE_DIR}/core/cli/time_command.cpp
             ${PROJECT_SOURCE_DIR}/core/rtklib/cli/gnss_summary_command.cpp
+            ${PROJECT_SOURCE_DIR}/estimator/gnss/cli/gnss_solve_command.cpp
             ${PROJECT_SOURCE_DIR}/sim/cli/simulate_command.cpp
             ${PROJECT_SOURCE_DIR}/eval/cli/eval_command.cpp
             ${PROJECT_SOURCE_DIR}/eval/cli/eval_suite_command.cpp
@@ -10,7 +11,7 @@ add_library(livgo_cli STATIC cli.cpp config_command.cpp program_options.cpp
             ${PROJECT_SOURCE_DIR}/pipeline/cli/map_command.cpp
             ${PROJECT_SOURCE_DIR}/pipeline/cli/lidar_register_command.cpp)
 target_include_directories(livgo_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(livgo_cli PRIVATE livgo_warnings PUBLIC livgo_core livgo_rtklib livgo_ingest livgo_sim livgo_eval livgo_eval_suite livgo_pipeline CLI11::CLI11)
+target_link_libraries(livgo_cli PRIVATE livgo_warnings PUBLIC livgo_core livgo_rtklib livgo_ingest livgo_sim livgo_eval livgo_eval_suite livgo_pipeline livgo_gnss CLI11::CLI11)
 
 add_executable(livgo main.cpp)
 target_link_libraries(livgo PRIVATE livgo_cli livgo_warnings)

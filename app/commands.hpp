@@ -12,6 +12,8 @@ void register_config_command(CLI::App& app);
 void register_time_command(CLI::App& app);
 // core/rtklib: `livgo gnss summary` (the `gnss` group grows with the GNSS engine)
 void register_gnss_summary_command(CLI::App& app);
+// estimator/gnss: `livgo gnss solve` (GNSS-only SPP or filter solution)
+void register_gnss_solve_command(CLI::App& app);
 
 // ingest
 void register_inspect_command(CLI::App& app);

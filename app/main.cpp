@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   livgo::cli::register_config_command(app);
   livgo::cli::register_time_command(app);
   livgo::cli::register_gnss_summary_command(app);
+  livgo::cli::register_gnss_solve_command(app);
   livgo::cli::register_inspect_command(app);
   livgo::cli::register_simulate_command(app);
   livgo::cli::register_map_command(app);

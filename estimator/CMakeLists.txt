@@ -12,4 +12,5 @@ livgo_add_library(livgo_estimator
 # does not.
 livgo_add_library(livgo_gnss
   SOURCES gnss/satellite_geometry.cpp gnss/measurement_models.cpp gnss/integrity.cpp gnss/spp.cpp
+          gnss/gnss_filter.cpp gnss/gnss_solver.cpp
   DEPS livgo_core livgo_rtklib livgo_geodesy)

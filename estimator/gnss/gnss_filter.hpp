@@ -5,10 +5,12 @@
 //
 //   1. screening: the epoch's SPP with masks and RAIM (spp.hpp); its exclusions are carried
 //      into the filter, and a valid SPP (re)initialises it;
-//   2. prediction, then a common receiver clock jump (u-blox 1 ms steps) re-seeds the clocks;
+//   2. prediction; the clocks are re-centred on the median pseudorange innovation when it is
+//      large (a drift not yet known, or a receiver clock jump, which also adds clock noise);
 //   3. Doppler, TDCP and pseudorange updates (measurement_models.hpp), each measurement gated
-//      by the chi-square test of its innovation against the prior (integrity.hpp), then a
-//      robust re-weighting (Huber, with rejection of what stays far off: NLOS, multipath);
+//      by the chi-square test of its innovation against the prior (chi_square_gate's test
+//      with 1 dof, thresholds from ChiSquareThresholds), then a robust re-weighting (Huber,
+//      with rejection of what stays far off: NLOS, multipath);
 //   4. divergence monitoring: epochs where most pseudoranges fail the gate or the robust
 //      step are counted; too many in a row restart from SPP.
 //
@@ -17,7 +19,9 @@
 // the prediction started from, so the update carries the covariance between the two (the
 // prediction's cross-covariance with the previous posterior): the TDCP then constrains the
 // displacement, as it measures, instead of pinning the absolute position to the anchor with
-// millimetre confidence (which would freeze the filter at its first SPP error).
+// millimetre confidence (which would freeze the filter at its first SPP error). The anchor
+// error is taken along the current line of sight (the change of the line of sight between
+// the epochs is noise), so the TDCP carries no absolute information either.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>

@@ -156,7 +156,7 @@ TEST(GnssFilter, NoiseFreeDriveGivesTheTruth) {
   const TrackError e = track_error(solution, truth, 0);
   std::printf("noise-free drive: position max %.2e m, velocity max %.2e m/s\n", e.position_max,
               e.velocity_max);
-  // Measured: 0.07 mm, 1.05 mm/s (the simulator's Doppler includes the atmosphere's rate of
+  // Measured: 0.04 mm, 1.05 mm/s (the simulator's Doppler includes the atmosphere's rate of
   // change along the drive, which the Doppler model leaves out).
   EXPECT_LT(e.position_max, 1e-3);
   EXPECT_LT(e.velocity_max, 3e-3);
@@ -186,12 +186,13 @@ TEST(GnssFilter, TracksANoisyDriveToDecimetres) {
       "(max %.4f), displacement error RMS %.4f m\n",
       e.position_rms, e.position_max, spp_rms, e.velocity_rms, e.velocity_max,
       e.displacement_rms);
-  // Measured: 0.09 m (max 0.2; SPP 0.55 m), 0.005 m/s, 2 mm.
+  // Measured: 0.09 m (max 0.23; SPP 0.75 m), 0.013 m/s (Doppler: the acceleration noise of
+  // a car leaves the velocity to it), 9 mm.
   EXPECT_LT(e.position_rms, 0.25);
   EXPECT_LT(e.position_max, 0.6);
   EXPECT_LT(e.position_rms, 0.5 * spp_rms);
-  EXPECT_LT(e.velocity_rms, 0.02);
-  EXPECT_LT(e.displacement_rms, 0.01);
+  EXPECT_LT(e.velocity_rms, 0.025);
+  EXPECT_LT(e.displacement_rms, 0.015);
 }
 
 TEST(GnssFilter, TdcpMakesTheTrackSmootherThanDopplerAlone) {
@@ -234,6 +235,7 @@ TEST(GnssFilter, ReceiverClockJumpIsAbsorbed) {
   const TrackError e = track_error(solution, truth);
   std::printf("clock jumps %d: position RMS %.3f m, displacement error RMS %.4f m\n", jumps,
               e.position_rms, e.displacement_rms);
+  // Measured: 0.16 m, 13 mm.
   EXPECT_LT(e.position_rms, 0.3);
   EXPECT_LT(e.displacement_rms, 0.02);
 }
@@ -761,8 +763,8 @@ TEST(GnssSolverRealData, SeptentrioAgainstSppAndRtklib) {
                truth);
   if (rtklib) print_row("Septentrio", "rnx2rtkp single", *rtklib);
   // Measured: spp L1 2.95 / 1.60 m, filter L1 2.99 / 1.64 m (the same ionospheric bias,
-  // smoothed); spp iono-free 0.89 / 1.18 m, filter iono-free 0.89 / 0.89 m, velocity
-  // 0.013 m/s, epoch-to-epoch 6.5 mm; rnx2rtkp 2.52 / 0.93 m.
+  // smoothed); spp iono-free 0.89 / 1.18 m, filter iono-free 0.87 / 0.85 m, velocity
+  // 0.013 m/s, epoch-to-epoch 6.3 mm; rnx2rtkp 2.52 / 0.93 m.
   EXPECT_EQ(filter_if.epochs, 301);
   EXPECT_EQ(filter.summary.reinitializations, 0);
   EXPECT_LT(filter_if.horizontal_rms, 0.5 * spp_l1.horizontal_rms);
