@@ -129,8 +129,8 @@ void Estimator::feed_imu(const ImuSample& sample) {
       events_.push_back("initialised at " + state_.t.to_iso_gpst() + ": " + init->summary);
     }
     // Scans that ended before the initial state cannot be used.
-    while (!scans_.empty() && initialized_ && scans_.front().end() <= state_.t) {
-      emit_skipped(scans_.front(), "before IMU initialisation");
+    while (!scans_.empty() && initialized_ && scans_.front().end <= state_.t) {
+      emit_skipped(scans_.front().scan, "before IMU initialisation");
       scans_.pop_front();
     }
     return;
@@ -163,7 +163,7 @@ void Estimator::relocalise(const std::string& reason, double gap_s) {
       Eigen::Matrix3d::Identity() * yaw_sigma * yaw_sigma;
   // Scans inside the gap have no IMU to undistort them.
   while (!scans_.empty()) {
-    emit_skipped(scans_.front(), "inside an IMU gap");
+    emit_skipped(scans_.front().scan, "inside an IMU gap");
     scans_.pop_front();
   }
 }
@@ -181,13 +181,13 @@ void Estimator::feed_lidar(LidarScan scan) {
   }
   last_scan_end_ = end;
   have_scan_ = true;
-  scans_.push_back(std::move(scan));
+  scans_.push_back(PendingScan{std::move(scan), end});
   if (initialized_) process_ready_scans();
 }
 
 void Estimator::finish() {
   while (!scans_.empty()) {
-    emit_skipped(scans_.front(), "end of input before IMU covered the sweep");
+    emit_skipped(scans_.front().scan, "end of input before IMU covered the sweep");
     scans_.pop_front();
   }
 }
@@ -205,8 +205,8 @@ void Estimator::emit_skipped(const LidarScan& scan, const std::string& reason) {
 }
 
 void Estimator::process_ready_scans() {
-  while (!scans_.empty() && initialized_ && have_imu_ && newest_imu_t_ >= scans_.front().end()) {
-    const LidarScan scan = std::move(scans_.front());
+  while (!scans_.empty() && initialized_ && have_imu_ && newest_imu_t_ >= scans_.front().end) {
+    const LidarScan scan = std::move(scans_.front().scan);
     scans_.pop_front();
     if (scan.end() <= state_.t) {
       emit_skipped(scan, "ends before the filter's current time");

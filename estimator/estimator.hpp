@@ -164,7 +164,13 @@ class Estimator {
 
   std::deque<ImuSample> imu_buffer_;  // samples after state_.t
   uint64_t scans_processed_ = 0;      // seeds the downsample grid's offset
-  std::deque<LidarScan> scans_;       // waiting for IMU to cover their end
+  // Scans waiting for IMU to cover their end, which is kept: LidarScan::end() walks every
+  // point, and the wait is checked on every IMU sample.
+  struct PendingScan {
+    LidarScan scan;
+    Time end;
+  };
+  std::deque<PendingScan> scans_;
   std::deque<FrameResult> results_;
   std::vector<std::string> events_;
   std::map<std::string, size_t> drops_;

@@ -222,6 +222,15 @@ RigOptions rig_for(const SimulationOptions& o) {
   return rig;
 }
 
+// Estimator settings a user picks for the platform (README "Presets"): a fixed-wing flight
+// sees ground 75-150 m away, where 0.5 m voxels hold a point or two per scan and the gentle
+// terrain's horizontal information is mostly plane-fit noise.
+std::string platform_preset_yaml(MotionStyle style) {
+  if (style != MotionStyle::fixed_wing) return "";
+  return "# Preset for a fixed-wing flight at 50-150 m above ground (config/presets/uav.yaml).\n"
+         "voxel_map:\n  voxel_size: 1.0\nlidar_update:\n  min_information: 5000\n";
+}
+
 std::string timeline_yaml(const std::vector<TimelineInterval>& timeline, const Clocks& clocks,
                           const SimulationOptions& o, const ImuTruthSample& first_imu) {
   YAML::Emitter out;
@@ -429,7 +438,7 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
   write_text(out.file("livgo.yaml"),
              "# Configuration for `livgo map` on this log, as a user would write it from the\n"
              "# sensors' datasheets and calibration (no simulator truth in it).\n" +
-                 livgo_writer.yaml());
+                 livgo_writer.yaml() + platform_preset_yaml(o.trajectory.style));
   out.commit();
   progress.finish();
   summary.wall_seconds =

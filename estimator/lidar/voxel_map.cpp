@@ -132,10 +132,16 @@ void VoxelMapOptions::bind(ConfigSection& s) {
 }
 
 std::size_t VoxelKeyHash::operator()(const VoxelKey& k) const noexcept {
-  // Unsigned arithmetic: the classic spatial hash overflows, which is undefined when signed.
+  // Unsigned arithmetic (signed overflow is undefined). The classic XOR of three products
+  // collides often for the small, dense keys of a local map (lookups were 11 % of a frame);
+  // a multiply-add chain with a splitmix64 finaliser spreads them.
   const auto u = [](long long v) { return static_cast<std::uint64_t>(v); };
-  return static_cast<std::size_t>((u(k.x) * 73856093u) ^ (u(k.y) * 19349663u) ^
-                                  (u(k.z) * 83492791u));
+  std::uint64_t h = u(k.x);
+  h = h * 0x9e3779b97f4a7c15ULL + u(k.y);
+  h = h * 0x9e3779b97f4a7c15ULL + u(k.z);
+  h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
+  return static_cast<std::size_t>(h ^ (h >> 31));
 }
 
 PlaneFit fit_plane(const std::vector<MapPoint>& points) {
