@@ -25,6 +25,7 @@
 #include "estimator/gnss/gnss_solver.hpp"
 #include "sim/gnss_constellation.hpp"
 #include "sim/gnss_simulator.hpp"
+#include "tests/estimator/gnss_test_support.hpp"
 #include "tests/test_data.hpp"
 
 namespace livgo::gnss {
@@ -599,48 +600,8 @@ TEST(GnssFilter, EpochCostWithThirtySatellites) {
 // ---------------------------------------------------------------------------------------
 // Real data, with RTKLIB's rnx2rtkp on the same files
 
-struct Accuracy {
-  double horizontal_rms = 0.0, vertical_rms = 0.0, velocity_rms = 0.0, displacement_rms = 0.0;
-  int epochs = 0;
-  double rms_3d() const { return std::hypot(horizontal_rms, vertical_rms); }
-};
-
-class AccuracyAccumulator {
- public:
-  explicit AccuracyAccumulator(const Eigen::Vector3d& truth)
-      : enu_(geo::ecef_to_geodetic(truth)) {}
-  void add(const Eigen::Vector3d& ecef, const Eigen::Vector3d* velocity_enu = nullptr) {
-    const Eigen::Vector3d e = enu_.from_ecef(ecef);
-    h2_ += e.head<2>().squaredNorm();
-    v2_ += e.z() * e.z();
-    if (velocity_enu) {
-      vel2_ += velocity_enu->squaredNorm();
-      ++velocities_;
-    }
-    if (n_ > 0) {
-      d2_ += (ecef - previous_).squaredNorm();
-      ++displacements_;
-    }
-    previous_ = ecef;
-    ++n_;
-  }
-  Accuracy result() const {
-    Accuracy a;
-    a.epochs = n_;
-    if (n_ == 0) return a;
-    a.horizontal_rms = std::sqrt(h2_ / n_);
-    a.vertical_rms = std::sqrt(v2_ / n_);
-    a.velocity_rms = std::sqrt(vel2_ / std::max(1, velocities_));
-    a.displacement_rms = std::sqrt(d2_ / std::max(1, displacements_));
-    return a;
-  }
-
- private:
-  geo::EnuFrame enu_;
-  Eigen::Vector3d previous_ = Eigen::Vector3d::Zero();
-  double h2_ = 0.0, v2_ = 0.0, vel2_ = 0.0, d2_ = 0.0;
-  int n_ = 0, velocities_ = 0, displacements_ = 0;
-};
+using Accuracy = test::EnuAccuracy;
+using AccuracyAccumulator = test::EnuErrorAccumulator;
 
 Accuracy accuracy(const GnssSolveResult& result, const Eigen::Vector3d& truth) {
   AccuracyAccumulator acc(truth);

@@ -21,6 +21,8 @@
 #include "estimator/gnss/satellite_geometry.hpp"
 #include "estimator/gnss/spp.hpp"
 #include "sim/gnss_constellation.hpp"
+#include "sim/gnss_simulator.hpp"
+#include "tests/estimator/gnss_test_support.hpp"
 #include "tests/test_data.hpp"
 
 namespace livgo::gnss {
@@ -30,19 +32,6 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // ---------------------------------------------------------------------------------------
 // Synthetic epochs
-
-std::array<std::array<char, 2>, 2> signals_of(GnssSystem system) {
-  switch (system) {
-    case GnssSystem::glonass:
-      return {{{'1', 'C'}, {'2', 'C'}}};
-    case GnssSystem::galileo:
-      return {{{'1', 'C'}, {'7', 'Q'}}};
-    case GnssSystem::beidou:
-      return {{{'2', 'I'}, {'7', 'I'}}};
-    default:
-      return {{{'1', 'C'}, {'2', 'L'}}};
-  }
-}
 
 struct Scene {
   std::shared_ptr<rtk::Navigation> nav;
@@ -74,7 +63,7 @@ std::optional<Generated> generate(const Scene& s, SatelliteId sat) {
   const std::optional<ClockSystem> clock = clock_system_of(sat.system);
   if (!clock) return std::nullopt;
   const rtk::KlobucharParameters klobuchar = rtk::klobuchar_parameters(*s.nav);
-  const auto codes = signals_of(sat.system);
+  const auto codes = sim::simulated_signals(sat.system);  // the simulator's bands
   double p1 = 2.2e7;
   std::optional<SatelliteAtTransmission> state;
   std::optional<LineOfSight> los;
@@ -399,38 +388,8 @@ gnss_chi2: {probability: 0.95}
 // ---------------------------------------------------------------------------------------
 // Real data
 
-struct EnuError {
-  double horizontal_rms = 0.0, vertical_rms = 0.0, horizontal_max = 0.0;
-  int epochs = 0;
-};
-
-class ErrorAccumulator {
- public:
-  explicit ErrorAccumulator(const Eigen::Vector3d& truth_ecef)
-      : truth_(truth_ecef), enu_(geo::ecef_to_geodetic(truth_ecef)) {}
-  void add(const Eigen::Vector3d& ecef) {
-    const Eigen::Vector3d e = enu_.from_ecef(ecef);
-    h2_ += e.head<2>().squaredNorm();
-    v2_ += e.z() * e.z();
-    hmax_ = std::max(hmax_, e.head<2>().norm());
-    ++n_;
-  }
-  EnuError result() const {
-    EnuError r;
-    r.epochs = n_;
-    if (n_ == 0) return r;
-    r.horizontal_rms = std::sqrt(h2_ / n_);
-    r.vertical_rms = std::sqrt(v2_ / n_);
-    r.horizontal_max = hmax_;
-    return r;
-  }
-
- private:
-  Eigen::Vector3d truth_;
-  geo::EnuFrame enu_;
-  double h2_ = 0.0, v2_ = 0.0, hmax_ = 0.0;
-  int n_ = 0;
-};
+using EnuError = test::EnuAccuracy;
+using ErrorAccumulator = test::EnuErrorAccumulator;
 
 TEST(GnssSppRealData, Geonet0759GpsOnly) {
   LIVGO_REQUIRE_SHARED_DATA("gnss/geonet_0759_static/07590920.05o");
