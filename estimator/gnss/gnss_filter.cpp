@@ -214,6 +214,25 @@ RobustResult robust_update(const Rows& rows, const GnssFilterOptions& options,
   return result;
 }
 
+// How an SPP exclusion is reported per satellite (Exclusion::none: Outcome::none).
+Outcome outcome_of_exclusion(Exclusion exclusion) {
+  switch (exclusion) {
+    case Exclusion::none:
+      return Outcome::none;
+    case Exclusion::raim:
+      return Outcome::raim;
+    case Exclusion::low_cn0:
+    case Exclusion::low_elevation:
+    case Exclusion::unhealthy:
+      return Outcome::masked;
+    case Exclusion::unsupported_system:
+    case Exclusion::no_signal:
+    case Exclusion::no_ephemeris:
+      return Outcome::unavailable;
+  }
+  return Outcome::unavailable;
+}
+
 }  // namespace
 
 // ---- options and names ----
@@ -463,24 +482,10 @@ std::vector<GnssFilter::Candidate> GnssFilter::candidates(const GnssEpoch& epoch
     SatelliteOutcome report;
     report.sat = s.sat;
     report.elevation_rad = s.elevation_rad;
-    Outcome screened = Outcome::none;
-    switch (s.exclusion) {
-      case Exclusion::none:
-      case Exclusion::low_elevation:  // re-masked below at the filter's position
-        break;
-      case Exclusion::raim:
-        screened = Outcome::raim;
-        break;
-      case Exclusion::low_cn0:
-      case Exclusion::unhealthy:
-        screened = Outcome::masked;
-        break;
-      case Exclusion::unsupported_system:
-      case Exclusion::no_signal:
-      case Exclusion::no_ephemeris:
-        screened = Outcome::unavailable;
-        break;
-    }
+    // Low elevation is re-masked below at the filter's position, not at the SPP's.
+    const Outcome screened = s.exclusion == Exclusion::low_elevation
+                                 ? Outcome::none
+                                 : outcome_of_exclusion(s.exclusion);
     const size_t index = out.satellites.size();
     if (screened != Outcome::none) report.outcome.fill(screened);
     Candidate c;
@@ -824,22 +829,8 @@ void outcomes_from_spp(const SppSolution& spp, FilterEpoch& out) {
     SatelliteOutcome report;
     report.sat = s.sat;
     report.elevation_rad = s.elevation_rad;
-    Outcome o = Outcome::used;
-    switch (s.exclusion) {
-      case Exclusion::none:
-        break;
-      case Exclusion::raim:
-        o = Outcome::raim;
-        break;
-      case Exclusion::low_cn0:
-      case Exclusion::low_elevation:
-      case Exclusion::unhealthy:
-        o = Outcome::masked;
-        break;
-      default:
-        o = Outcome::unavailable;
-        break;
-    }
+    const Outcome o =
+        s.exclusion == Exclusion::none ? Outcome::used : outcome_of_exclusion(s.exclusion);
     report.outcome[type_index(MeasurementType::pseudorange)] = o;
     report.weight[type_index(MeasurementType::pseudorange)] = o == Outcome::used ? 1.0 : 0.0;
     if (o == Outcome::used && spp.has_velocity) {
