@@ -2,7 +2,8 @@
 find_package(embree 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 # The scenario presets, compiled in (see cmake/EmbedPresets.cmake).
-file(GLOB LIVGO_SIM_PRESETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/sim/*.yaml)
+file(GLOB LIVGO_SIM_PRESETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/config/sim/*.yaml
+     ${PROJECT_SOURCE_DIR}/config/presets/*.yaml)
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_presets.cpp
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

@@ -22,7 +22,8 @@
 
 namespace livgo::sim {
 
-const std::vector<std::pair<std::string, std::string>>& builtin_presets();  // generated
+const std::vector<std::pair<std::string, std::string>>& builtin_presets();   // generated
+const std::vector<std::pair<std::string, std::string>>& platform_presets();  // generated
 
 void ScenarioOptions::bind(ConfigSection& s) {
   s.field("world", world, "campus, urban, uav or open");
@@ -222,13 +223,15 @@ RigOptions rig_for(const SimulationOptions& o) {
   return rig;
 }
 
-// Estimator settings a user picks for the platform (README "Presets"): a fixed-wing flight
-// sees ground 75-150 m away, where 0.5 m voxels hold a point or two per scan and the gentle
-// terrain's horizontal information is mostly plane-fit noise.
+// Estimator settings a user picks for the platform (README "LIO accuracy"): config/presets/
+// compiled in. Only fixed-wing flights have one (uav.yaml: ground 75-150 m away, where 0.5 m
+// voxels hold a point or two per scan).
 std::string platform_preset_yaml(MotionStyle style) {
   if (style != MotionStyle::fixed_wing) return "";
-  return "# Preset for a fixed-wing flight at 50-150 m above ground (config/presets/uav.yaml).\n"
-         "voxel_map:\n  voxel_size: 1.0\nlidar_update:\n  min_information: 5000\n";
+  for (const auto& [name, text] : platform_presets()) {
+    if (name == "uav") return "\n# config/presets/uav.yaml, for a fixed-wing flight:\n" + text;
+  }
+  return "";
 }
 
 std::string timeline_yaml(const std::vector<TimelineInterval>& timeline, const Clocks& clocks,

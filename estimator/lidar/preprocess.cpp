@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include "estimator/lidar/voxel_key.hpp"
+
 namespace livgo::lidar {
 
 void PreprocessOptions::bind(ConfigSection& s) {
@@ -14,26 +16,6 @@ void PreprocessOptions::bind(ConfigSection& s) {
 }
 
 namespace {
-
-struct VoxelKey {
-  int64_t x, y, z;
-  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-struct VoxelKeyHash {
-  size_t operator()(const VoxelKey& k) const {
-    // Unsigned: the signed products overflow, which is undefined behaviour.
-    const auto u = [](int64_t v) { return static_cast<uint64_t>(v); };
-    return static_cast<size_t>((u(k.x) * 73856093u) ^ (u(k.y) * 19349663u) ^ (u(k.z) * 83492791u));
-  }
-};
-
-// splitmix64: a cheap, well-mixed hash, used as a deterministic "random" draw per return.
-uint64_t mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // Of `candidates` (indices into positions), one per voxel: the one with the smallest draw.
 // Nearest-to-centre or first-in-time would make the choice depend on where the return lies in
@@ -45,9 +27,9 @@ std::vector<size_t> one_per_voxel(const std::vector<Eigen::Vector3d>& positions,
   chosen.reserve(candidates.size());
   for (const size_t i : candidates) {
     const Eigen::Vector3d cell = ((positions[i] + grid_offset) / voxel_m).array().floor();
-    const VoxelKey key{static_cast<int64_t>(cell.x()), static_cast<int64_t>(cell.y()),
-                       static_cast<int64_t>(cell.z())};
-    const uint64_t draw = mix(i);
+    const VoxelKey key{static_cast<long long>(cell.x()), static_cast<long long>(cell.y()),
+                       static_cast<long long>(cell.z())};
+    const uint64_t draw = splitmix64(i);
     auto [it, inserted] = chosen.try_emplace(key, i, draw);
     if (!inserted && draw < it->second.second) it->second = {i, draw};
   }
@@ -77,8 +59,8 @@ std::vector<Eigen::Vector3d> positions_of(const std::vector<ScanPoint>& points) 
 
 Eigen::Vector3d random_grid_offset(uint64_t seed, double voxel_m) {
   const auto unit = [](uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; };
-  return voxel_m * Eigen::Vector3d(unit(mix(3 * seed)), unit(mix(3 * seed + 1)),
-                                   unit(mix(3 * seed + 2)));
+  return voxel_m * Eigen::Vector3d(unit(splitmix64(3 * seed)),
+                                   unit(splitmix64(3 * seed + 1)), unit(splitmix64(3 * seed + 2)));
 }
 
 std::vector<size_t> select_indices(const std::vector<Eigen::Vector3d>& positions,

@@ -131,19 +131,6 @@ void VoxelMapOptions::bind(ConfigSection& s) {
           "search face-neighbour voxels even when the own voxel has a plane");
 }
 
-std::size_t VoxelKeyHash::operator()(const VoxelKey& k) const noexcept {
-  // Unsigned arithmetic (signed overflow is undefined). The classic XOR of three products
-  // collides often for the small, dense keys of a local map (lookups were 11 % of a frame);
-  // a multiply-add chain with a splitmix64 finaliser spreads them.
-  const auto u = [](long long v) { return static_cast<std::uint64_t>(v); };
-  std::uint64_t h = u(k.x);
-  h = h * 0x9e3779b97f4a7c15ULL + u(k.y);
-  h = h * 0x9e3779b97f4a7c15ULL + u(k.z);
-  h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  h = (h ^ (h >> 27)) * 0x94d049bb133111ebULL;
-  return static_cast<std::size_t>(h ^ (h >> 31));
-}
-
 PlaneFit fit_plane(const std::vector<MapPoint>& points) {
   PlaneFit fit;
   const std::size_t count = points.size();

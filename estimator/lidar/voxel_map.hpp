@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "estimator/lidar/voxel_key.hpp"
 
 namespace livgo::lidar {
 
@@ -86,17 +87,6 @@ PlaneFit fit_plane(const std::vector<MapPoint>& points);
 Eigen::Matrix3d lidar_point_covariance(const Eigen::Vector3d& p, double range_sigma_m,
                                        double bearing_sigma_rad);
 
-// Integer coordinates of a root voxel: floor(p / voxel_size).
-struct VoxelKey {
-  long long x = 0;
-  long long y = 0;
-  long long z = 0;
-  bool operator==(const VoxelKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-
-struct VoxelKeyHash {
-  std::size_t operator()(const VoxelKey& k) const noexcept;
-};
 
 class VoxelMap {
  public:
