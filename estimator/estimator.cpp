@@ -47,9 +47,6 @@ void EstimatorLimits::bind(ConfigSection& s) {
           "turn rate allowed across an IMU gap (widens the attitude prior)");
 }
 
-void GnssFusionOptions::bind(ConfigSection& s) {
-  s.field("enable", enable, "tightly coupled GNSS updates (not in this build yet)");
-}
 void VisualOptions::bind(ConfigSection& s) {
   s.field("enable", enable, "visual photometric update (not in this build yet)");
 }
@@ -78,6 +75,10 @@ Estimator::Estimator(EstimatorOptions options)
       initializer_(options_.imu_init),
       map_(std::make_unique<lidar::VoxelMap>(options_.voxel_map)),
       degeneracy_(options_.degeneracy) {
+  if (options_.gnss.enable) {
+    gnss_ = std::make_unique<fusion::GnssFusion>(options_.gnss, options_.rig.gnss.lever_arm_guess,
+                                                 options_.degeneracy.threshold);
+  }
   imu_T_lidar_.linear() = normalize_rotation(imu_T_lidar_.linear());
   options_.lidar.blind_m = options_.rig.lidar.blind_m;
 }
@@ -85,6 +86,58 @@ Estimator::Estimator(EstimatorOptions options)
 Estimator::~Estimator() = default;
 
 void Estimator::drop(const std::string& reason) { ++drops_[reason]; }
+
+bool Estimator::pop_gnss_report(fusion::GnssEpochReport& out) {
+  if (gnss_reports_.empty()) return false;
+  out = std::move(gnss_reports_.front());
+  gnss_reports_.pop_front();
+  return true;
+}
+
+void Estimator::feed_ephemeris(const rtk::KeplerEphemeris& e) {
+  if (gnss_) gnss_->add_ephemeris(e);
+}
+void Estimator::feed_glonass_ephemeris(const rtk::GlonassEphemeris& e) {
+  if (gnss_) gnss_->add_glonass_ephemeris(e);
+}
+void Estimator::feed_iono(const rtk::KlobucharParameters& k) {
+  if (gnss_) gnss_->add_iono(k);
+}
+void Estimator::set_navigation(rtk::Navigation navigation) {
+  if (gnss_) gnss_->set_navigation(std::move(navigation));
+}
+
+void Estimator::feed_gnss(const GnssEpoch& epoch) {
+  if (!gnss_) return;
+  if (!initialized_) {
+    drop("gnss: before IMU initialisation");
+    return;
+  }
+  if (!gnss_->georeferenced()) {
+    // Bootstrap: the epoch only needs the LIVO history, not the filter at its time.
+    if (gnss_->add_bootstrap_epoch(epoch, state_.gravity)) {
+      const fusion::Georeference& g = *gnss_->georeference();
+      std::ostringstream o;
+      o.precision(4);
+      o << "georeferenced at " << g.initialized_at.to_iso_gpst() << ": GNSS time offset "
+        << g.time_offset_s << " s, yaw " << g.alignment.yaw_rad * 57.29577951308232
+        << " deg, lever arm [" << g.alignment.lever_arm.transpose() << "] m, residual rms "
+        << g.alignment.rms_m << " m over " << g.alignment.samples << " epochs";
+      events_.push_back(o.str());
+    }
+    return;
+  }
+  if (gnss_->livo_time(epoch) < state_.t) {
+    drop("gnss: epoch arrived after its time was processed (raise gnss.max_latency_s)");
+    return;
+  }
+  if (!gnss_epochs_.empty() && !(gnss_epochs_.back().t < epoch.t)) {
+    drop("gnss: epoch not after the previous one");
+    return;
+  }
+  gnss_epochs_.push_back(epoch);
+  process_ready();
+}
 
 bool Estimator::pop_result(FrameResult& out) {
   if (results_.empty()) return false;
@@ -136,7 +189,7 @@ void Estimator::feed_imu(const ImuSample& sample) {
     return;
   }
   imu_buffer_.push_back(sample);
-  process_ready_scans();
+  process_ready();
 }
 
 void Estimator::relocalise(const std::string& reason, double gap_s) {
@@ -150,6 +203,7 @@ void Estimator::relocalise(const std::string& reason, double gap_s) {
   }
   events_.push_back(reason + ": re-localising (constant-velocity bridge, priors widened)");
   imu_buffer_.clear();
+  motion_.clear();
   have_last_imu_ = false;
   state_.p += state_.v * gap_s;
   const double speed_change = options_.limits.gap_speed_change_mps;
@@ -182,7 +236,7 @@ void Estimator::feed_lidar(LidarScan scan) {
   last_scan_end_ = end;
   have_scan_ = true;
   scans_.push_back(PendingScan{std::move(scan), end});
-  if (initialized_) process_ready_scans();
+  if (initialized_) process_ready();
 }
 
 void Estimator::finish() {
@@ -204,8 +258,28 @@ void Estimator::emit_skipped(const LidarScan& scan, const std::string& reason) {
   results_.push_back(std::move(r));
 }
 
-void Estimator::process_ready_scans() {
-  while (!scans_.empty() && initialized_ && have_imu_ && newest_imu_t_ >= scans_.front().end) {
+void Estimator::process_ready() {
+  // Scans and GNSS epochs in time order, each once the IMU covers it; scans wait a little
+  // longer when GNSS is on, for epochs that arrive late.
+  const double scan_wait = gnss_ ? options_.gnss.max_latency_s : 0.0;
+  while (initialized_ && have_imu_) {
+    const bool have_scan = !scans_.empty();
+    const bool have_gnss = !gnss_epochs_.empty();
+    if (have_gnss) {
+      const Time t = gnss_->livo_time(gnss_epochs_.front());
+      if ((!have_scan || t <= scans_.front().end) && newest_imu_t_ >= t) {
+        const GnssEpoch epoch = std::move(gnss_epochs_.front());
+        gnss_epochs_.pop_front();
+        if (t < state_.t) {
+          drop("gnss: epoch before the filter's current time");
+        } else {
+          process_gnss(epoch);
+        }
+        continue;
+      }
+    }
+    if (!have_scan || diff_seconds(newest_imu_t_, scans_.front().end) < scan_wait) break;
+    if (have_gnss && gnss_->livo_time(gnss_epochs_.front()) <= scans_.front().end) break;
     const LidarScan scan = std::move(scans_.front().scan);
     scans_.pop_front();
     if (scan.end() <= state_.t) {
@@ -214,6 +288,24 @@ void Estimator::process_ready_scans() {
     }
     process_scan(scan);
   }
+}
+
+void Estimator::process_gnss(const GnssEpoch& epoch) {
+  propagate_to(gnss_->livo_time(epoch), &motion_);
+  if (!esikf::is_valid(state_) || !covariance_.allFinite()) return;  // the next scan handles it
+  const esikf::State predicted = state_;
+  fusion::GnssEpochReport report = gnss_->update(
+      epoch, last_imu_.gyro, last_degeneracy_.smoothed_position, state_, covariance_,
+      options_.update);
+  // The motion recorded since the last scan end moves with the correction, so the next
+  // scan's undistortion sees one continuous trajectory.
+  const Eigen::Matrix3d dR = state_.R * predicted.R.transpose();
+  for (auto& m : motion_) {
+    m.p = dR * (m.p - predicted.p) + state_.p;
+    m.R = dR * m.R;
+    m.v = dR * m.v + (state_.v - dR * predicted.v);
+  }
+  gnss_reports_.push_back(std::move(report));
 }
 
 void Estimator::propagate_to(Time t, std::vector<lidar::MotionSample>* motion) {
@@ -261,6 +353,7 @@ void Estimator::process_scan(const LidarScan& scan) {
 
   t0 = Clock::now();
   std::vector<lidar::MotionSample> motion;
+  motion.swap(motion_);
   const esikf::State before = state_;
   const esikf::Covariance before_cov = covariance_;
   propagate_to(scan.end(), &motion);
@@ -341,6 +434,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     }
     r.degeneracy = degeneracy_.add(r.status == FrameStatus::ok ? u.information
                                                                : esikf::Covariance::Zero());
+    last_degeneracy_ = r.degeneracy;
   }
   r.timings.update_ms = ms_since(t0);
 
@@ -379,6 +473,10 @@ void Estimator::process_scan(const LidarScan& scan) {
   }
   r.state = state_;
   r.covariance = covariance_;
+  if (gnss_ && !gnss_->georeferenced()) {
+    gnss_->add_livo(fusion::LivoSample{state_.t, state_.R, state_.p, state_.v,
+                                       last_imu_.gyro - state_.gyro_bias});
+  }
   results_.push_back(std::move(r));
 }
 

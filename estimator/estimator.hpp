@@ -20,6 +20,7 @@
 #include "estimator/esikf/imu_initializer.hpp"
 #include "estimator/esikf/imu_propagation.hpp"
 #include "estimator/esikf/iterated_update.hpp"
+#include "estimator/fusion/gnss_fusion.hpp"
 #include "estimator/lidar/degeneracy.hpp"
 #include "estimator/lidar/point_to_plane.hpp"
 #include "estimator/lidar/preprocess.hpp"
@@ -40,13 +41,8 @@ struct EstimatorLimits {
   void bind(ConfigSection& s);
 };
 
-// YAML sections `gnss` and `visual`: the switches of the updates later issues add (GNSS
-// fusion, visual photometric update). They exist now so configurations stay valid; with this
-// build both updates are unavailable and `enable: true` is reported, not silently ignored.
-struct GnssFusionOptions {
-  bool enable = false;
-  void bind(ConfigSection& s);
-};
+// YAML section `visual`: the switch of the visual photometric update a later issue adds. It
+// exists now so configurations stay valid; `enable: true` is reported, not silently ignored.
 struct VisualOptions {
   bool enable = false;
   void bind(ConfigSection& s);
@@ -61,7 +57,7 @@ struct EstimatorOptions {
   lidar::VoxelMapOptions voxel_map;
   lidar::DegeneracyOptions degeneracy;
   EstimatorLimits limits;
-  GnssFusionOptions gnss;
+  fusion::GnssFusionOptions gnss;
   VisualOptions visual;
   RigOptions rig;
 
@@ -121,10 +117,21 @@ class Estimator {
 
   void feed_imu(const ImuSample& sample);
   void feed_lidar(LidarScan scan);
+  // GNSS (used when options.gnss.enable): observation epochs in receiver time, and the
+  // navigation data they need, either as broadcast records or as a complete set.
+  void feed_gnss(const GnssEpoch& epoch);
+  void feed_ephemeris(const rtk::KeplerEphemeris& ephemeris);
+  void feed_glonass_ephemeris(const rtk::GlonassEphemeris& ephemeris);
+  void feed_iono(const rtk::KlobucharParameters& klobuchar);
+  void set_navigation(rtk::Navigation navigation);
   // End of input: frames still waiting for IMU are reported as skipped.
   void finish();
 
   bool pop_result(FrameResult& out);
+  // One report per GNSS epoch used after the georeference.
+  bool pop_gnss_report(fusion::GnssEpochReport& out);
+  // nullptr when GNSS is off.
+  const fusion::GnssFusion* gnss() const { return gnss_.get(); }
   // Notable events since the last call (IMU gaps, time jumps, re-initialisations).
   std::vector<std::string> take_events();
 
@@ -135,7 +142,8 @@ class Estimator {
   const std::map<std::string, size_t>& drops() const { return drops_; }
 
  private:
-  void process_ready_scans();
+  void process_ready();
+  void process_gnss(const GnssEpoch& epoch);
   void process_scan(const LidarScan& scan);
   // Propagates to t over the buffered IMU samples, recording the motion for undistortion.
   void propagate_to(Time t, std::vector<lidar::MotionSample>* motion);
@@ -171,6 +179,13 @@ class Estimator {
     Time end;
   };
   std::deque<PendingScan> scans_;
+  // Motion since the last scan end, for the next scan's undistortion; GNSS updates in
+  // between move it with the state.
+  std::vector<lidar::MotionSample> motion_;
+  std::unique_ptr<fusion::GnssFusion> gnss_;
+  std::deque<GnssEpoch> gnss_epochs_;  // after the georeference, waiting for IMU
+  std::deque<fusion::GnssEpochReport> gnss_reports_;
+  lidar::DegeneracyMeasure last_degeneracy_;
   std::deque<FrameResult> results_;
   std::vector<std::string> events_;
   std::map<std::string, size_t> drops_;

@@ -9,9 +9,12 @@
 
 #include "core/staged_folder.hpp"
 #include "eval/tum_io.hpp"
+#include "core/rtklib/navigation.hpp"
+#include "ingest/rinex_source.hpp"
 #include "ingest/rosbag_source.hpp"
 #include "pipeline/map_accumulator.hpp"
 #include "pipeline/point_cloud_io.hpp"
+#include "pipeline/trajectory_export.hpp"
 
 namespace livgo::pipeline {
 
@@ -86,6 +89,85 @@ eval::StampedPose to_pose(const FrameResult& r) {
   return p;
 }
 
+
+// Per GNSS epoch after the georeference.
+class GnssTable {
+ public:
+  explicit GnssTable(const std::string& path) : out_(path) {
+    if (!out_) throw Error(path + ": cannot write");
+    out_ << "t_gpst_s,t_livo_s,mode,forced_b,lambda_min,applied,satellites,"
+            "pr_used,pr_raim,pr_gate,pr_masked,pr_unavailable,dop_used,dop_raim,dop_gate,"
+            "tdcp_used,tdcp_gate,tdcp_slip,east_m,north_m,up_m,note\n";
+    out_.setf(std::ios::fixed);
+  }
+  void add(const fusion::GnssEpochReport& r) {
+    using gnss::MeasurementType;
+    auto c = [&](MeasurementType t) -> const gnss::MeasurementCounts& {
+      return r.counts[static_cast<size_t>(t)];
+    };
+    const auto& pr = c(MeasurementType::pseudorange);
+    const auto& dop = c(MeasurementType::doppler);
+    const auto& td = c(MeasurementType::tdcp);
+    out_.precision(6);
+    out_ << r.t_gnss.seconds() << ',' << r.t_livo.seconds() << ',' << fusion::to_string(r.mode)
+         << ',' << (r.mode_forced_b ? 1 : 0) << ',';
+    out_.precision(1);
+    out_ << r.lambda_min << ',' << (r.applied ? 1 : 0) << ',' << r.satellites << ',' << pr.used
+         << ',' << pr.raim << ',' << pr.gate << ',' << pr.masked << ',' << pr.unavailable << ','
+         << dop.used << ',' << dop.raim << ',' << dop.gate << ',' << td.used << ',' << td.gate
+         << ',' << td.slip << ',';
+    out_.precision(3);
+    out_ << r.antenna_enu.x() << ',' << r.antenna_enu.y() << ',' << r.antenna_enu.z() << ",\""
+         << r.note << "\"\n";
+  }
+  void close(const std::string& path) {
+    out_.close();
+    if (!out_) throw Error(path + ": write failed");
+  }
+
+ private:
+  std::ofstream out_;
+};
+
+nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json georef_json(const fusion::Georeference& g) {
+  const auto& a = g.alignment;
+  const Eigen::Matrix<double, 7, 1> sigma = a.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+  Eigen::Matrix4d E_T_G = Eigen::Matrix4d::Identity();
+  E_T_G.topLeftCorner<3, 3>() = a.E_R_G;
+  E_T_G.topRightCorner<3, 1>() = a.E_p_G;
+  return {
+      {"enu_origin",
+       {{"latitude_deg", g.enu_origin.latitude_deg},
+        {"longitude_deg", g.enu_origin.longitude_deg},
+        {"height_m", g.enu_origin.height_m}}},
+      {"E_T_G", matrix_json(E_T_G)},
+      {"yaw_deg", a.yaw_rad * 57.29577951308232},
+      {"yaw_sigma_deg", sigma[0] * 57.29577951308232},
+      {"E_p_G_m", {a.E_p_G.x(), a.E_p_G.y(), a.E_p_G.z()}},
+      {"E_p_G_sigma_m", {sigma[1], sigma[2], sigma[3]}},
+      {"lever_arm_m", {a.lever_arm.x(), a.lever_arm.y(), a.lever_arm.z()}},
+      {"lever_arm_sigma_m", {sigma[4], sigma[5], sigma[6]}},
+      {"alignment_rms_m", a.rms_m},
+      {"alignment_samples", a.samples},
+      {"alignment_outliers", a.outliers},
+      {"time_offset_s", g.time_offset_s},
+      {"time_offset_dtw_s", g.time_calibration.dtw_offset_s},
+      {"time_offset_speed_rms_mps", g.time_calibration.rms_mps},
+      {"time_offset_samples", g.time_calibration.samples},
+      {"initialized_at_livo_gpst_s", g.initialized_at.seconds()},
+  };
+}
+
 }  // namespace
 
 MapSummary run_map(const MapRequest& request, MapOptions options, Progress& progress,
@@ -104,13 +186,17 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     stream.add(std::move(source));
   }
   const auto span = bag->record_span();
+  const bool use_gnss = options.estimator.gnss.enable;
+  std::optional<rtk::Navigation> navigation;
+  if (use_gnss && !request.nav_paths.empty()) navigation = rtk::read_rinex_nav(request.nav_paths);
+  if (use_gnss) {
+    for (const auto& obs : request.obs_paths) {
+      stream.add(std::make_unique<ingest::RinexObsSource>(obs, navigation ? &*navigation : nullptr));
+    }
+  }
   StagedFolder folder(request.output_dir, request.replace_existing);
 
   MapSummary summary;
-  if (options.estimator.gnss.enable) {
-    summary.events.push_back(
-        "gnss.enable is set, but GNSS fusion is not in this build yet: running LIO only");
-  }
   if (options.estimator.visual.enable) {
     summary.events.push_back(
         "visual.enable is set, but the visual update is not in this build yet: running LIO only");
@@ -118,6 +204,14 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   for (const auto& e : summary.events) spdlog::warn("{}", e);
 
   Estimator estimator(options.estimator);
+  if (navigation) estimator.set_navigation(std::move(*navigation));
+  std::optional<GnssTable> gnss_table;
+  if (use_gnss) gnss_table.emplace(folder.file("gnss.csv"));
+  nlohmann::json mode_timeline = nlohmann::json::array();
+  std::array<gnss::MeasurementCounts, 3> gnss_counts;
+  fusion::FusionMode last_mode = fusion::FusionMode::none;
+  const bool rinex_gnss = !request.obs_paths.empty();
+  size_t gnss_epochs_read = 0;
   MapAccumulator map(options.output.voxel_m, static_cast<size_t>(std::max(0LL, options.output.max_points)));
   FrameTable frames(folder.file("frames.csv"));
   eval::Trajectory trajectory;
@@ -158,6 +252,24 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
       }
       trajectory.poses.push_back(pose);
     }
+    fusion::GnssEpochReport g;
+    while (estimator.pop_gnss_report(g)) {
+      gnss_table->add(g);
+      ++summary.gnss_epochs_fused;
+      for (size_t k = 0; k < gnss_counts.size(); ++k) gnss_counts[k].add(g.counts[k]);
+      if (g.mode != last_mode) {
+        mode_timeline.push_back({{"t_gpst_s", g.t_gnss.seconds()},
+                                 {"mode", fusion::to_string(g.mode)},
+                                 {"lambda_min", g.lambda_min},
+                                 {"forced", g.mode_forced_b}});
+        if (last_mode != fusion::FusionMode::none) {
+          ++summary.mode_switches;
+          spdlog::debug("GNSS mode {} -> {} at {} (lambda_min {:.0f})", fusion::to_string(last_mode),
+                        fusion::to_string(g.mode), g.t_gnss.to_iso_gpst(), g.lambda_min);
+        }
+        last_mode = g.mode;
+      }
+    }
     for (auto& e : estimator.take_events()) {
       spdlog::info("{}", e);
       summary.events.push_back(std::move(e));
@@ -177,6 +289,19 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     } else if (auto* scan = std::get_if<LidarScan>(&msg->data)) {
       ++scan_count;
       estimator.feed_lidar(std::move(*scan));
+    } else if (!use_gnss) {
+      continue;
+    } else if (auto* epoch = std::get_if<GnssEpoch>(&msg->data)) {
+      // With RINEX observation files the bag's GNSS topic is not used (one receiver).
+      if (rinex_gnss && msg->source == 0) continue;  // source 0: the bag
+      ++gnss_epochs_read;
+      estimator.feed_gnss(*epoch);
+    } else if (auto* eph = std::get_if<rtk::KeplerEphemeris>(&msg->data)) {
+      estimator.feed_ephemeris(*eph);
+    } else if (auto* glo = std::get_if<rtk::GlonassEphemeris>(&msg->data)) {
+      estimator.feed_glonass_ephemeris(*glo);
+    } else if (auto* iono = std::get_if<ingest::IonoParameters>(&msg->data)) {
+      estimator.feed_iono(iono->klobuchar);
     } else {
       continue;
     }
@@ -208,7 +333,55 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   progress.begin_stage("writing outputs", 0.95, 1.0);
   frames.close(folder.file("frames.csv"));
   eval::write_tum(folder.file("trajectory_local.tum"), trajectory);
-  write_ply(folder.file("map.ply"), map.points(), map.intensities());
+  const fusion::GnssFusion* fusion = estimator.gnss();
+  const bool georeferenced = fusion && fusion->georeferenced();
+  summary.georeferenced = georeferenced;
+  if (use_gnss) {
+    gnss_table->close(folder.file("gnss.csv"));
+    if (georeferenced) {
+      summary.gnss_status = "georeferenced";
+    } else if (gnss_epochs_read == 0) {
+      summary.gnss_status = rinex_gnss ? "the RINEX observation files hold no epoch in the log's span"
+                                       : "no GNSS epoch on topic '" +
+                                             options.estimator.rig.topics.gnss_meas +
+                                             "' and no --obs file: ran as LIO";
+    } else {
+      summary.gnss_status = "not georeferenced: " + fusion->bootstrap_status();
+    }
+    if (!georeferenced) spdlog::warn("GNSS: {}", summary.gnss_status);
+  }
+  if (georeferenced) {
+    // The whole run in ENU, the part before the georeference included; GPS time.
+    const fusion::Georeference& g = *fusion->georeference();
+    eval::Trajectory enu;
+    enu.enu_origin = g.enu_origin;
+    std::vector<GeoTrackPoint> track;
+    for (const auto& p : trajectory.poses) {
+      eval::StampedPose e;
+      e.time = p.time.add_seconds(g.time_offset_s);
+      e.position = fusion->to_enu(p.position);
+      e.orientation = Eigen::Quaterniond(fusion->to_enu_rotation(p.orientation.toRotationMatrix())).normalized();
+      enu.poses.push_back(e);
+      track.push_back({e.time.seconds(), e.position});
+    }
+    eval::write_tum(folder.file("trajectory_enu.tum"), enu);
+    const geo::EnuFrame frame(g.enu_origin);
+    write_kml(folder.file("trajectory.kml"), "livgo trajectory", frame, track);
+    write_geojson(folder.file("trajectory.geojson"), "livgo trajectory", frame, track);
+    {
+      std::ofstream out(folder.file("georef.json"));
+      out << georef_json(g).dump(2) << "\n";
+      if (!out) throw Error(folder.file("georef.json") + ": write failed");
+    }
+    std::vector<Eigen::Vector3f> enu_points;
+    enu_points.reserve(map.points().size());
+    for (const auto& q : map.points()) {
+      enu_points.push_back(fusion->to_enu(q.cast<double>()).cast<float>());
+    }
+    write_ply(folder.file("map.ply"), enu_points, map.intensities());
+  } else {
+    write_ply(folder.file("map.ply"), map.points(), map.intensities());
+  }
   if (!request.config_yaml.empty()) {
     std::ofstream yaml(folder.file("livgo.yaml"));
     yaml << request.config_yaml;
@@ -248,6 +421,25 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     sources.push_back(js);
   }
   stats["sources"] = sources;
+  if (use_gnss) {
+    nlohmann::json js;
+    js["status"] = summary.gnss_status;
+    js["georeferenced"] = georeferenced;
+    js["epochs_read"] = gnss_epochs_read;
+    js["epochs_fused"] = summary.gnss_epochs_fused;
+    js["rejection"] = fusion::to_string(options.estimator.gnss.rejection);
+    const char* names[] = {"pseudorange", "doppler", "tdcp"};
+    for (size_t k = 0; k < gnss_counts.size(); ++k) {
+      const auto& c = gnss_counts[k];
+      js["measurements"][names[k]] = {{"used", c.used},   {"raim", c.raim},
+                                      {"gate", c.gate},   {"masked", c.masked},
+                                      {"slip", c.slip},   {"unavailable", c.unavailable}};
+    }
+    js["mode_timeline"] = mode_timeline;
+    js["mode_switches"] = summary.mode_switches;
+    if (georeferenced) js["georeference"] = georef_json(*fusion->georeference());
+    stats["gnss"] = js;
+  }
   if (!trajectory.poses.empty()) {
     const auto& last = trajectory.poses.back();
     stats["final_position_m"] = {last.position.x(), last.position.y(), last.position.z()};

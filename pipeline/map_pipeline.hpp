@@ -5,10 +5,16 @@
 // workers call the same function.
 //
 // Output folder:
-//   trajectory_local.tum  IMU pose in the G frame per LiDAR frame, GPS seconds
-//   map.ply               undistorted points in G, voxel-thinned (map_output.voxel_m)
+//   trajectory_local.tum  IMU pose in the G frame per LiDAR frame, LIVO (recorder) GPS seconds
+//   trajectory_enu.tum    with GNSS, once georeferenced: IMU pose in ENU, GPS time (the
+//                         estimated offset removed), `# livgo enu origin: LAT LON H` first;
+//                         the whole run, the part before the georeference re-expressed
+//   trajectory.kml, trajectory.geojson   the same track in WGS84
+//   georef.json           ENU origin, E_T_G, lever arm, time offset, their uncertainties
+//   gnss.csv              per GNSS epoch after the georeference: mode, lambda_min, counts
+//   map.ply               undistorted points (ENU when georeferenced, else G), voxel-thinned
 //   frames.csv            per frame: time, status, degeneracy, point counts, timings
-//   stats.json            summary: frames by status, timings, drops, events, sources
+//   stats.json            summary: frames by status, timings, drops, events, sources, GNSS
 //   livgo.yaml            the effective configuration of the run
 #include <optional>
 #include <string>
@@ -49,6 +55,10 @@ MapOptions load_map_options(const std::string& path,
 
 struct MapRequest {
   std::string bag_path;
+  // RINEX observation and navigation files; with observation files the bag's GNSS topics are
+  // not read. Navigation files replace the bag's broadcast ephemerides.
+  std::vector<std::string> obs_paths;
+  std::vector<std::string> nav_paths;
   std::string output_dir;
   bool replace_existing = false;
   std::optional<double> max_duration_s;  // process only this much log time
@@ -71,6 +81,11 @@ struct MapSummary {
   TimingSummary frame_timing;  // FrameTimings::total_ms over processed frames
   double degenerate_fraction = 0.0;
   std::vector<std::string> events;
+  // GNSS fusion (gnss.enable).
+  bool georeferenced = false;
+  std::string gnss_status;  // why not georeferenced, or "georeferenced"
+  size_t gnss_epochs_fused = 0;
+  size_t mode_switches = 0;
 };
 
 MapSummary run_map(const MapRequest& request, MapOptions options, Progress& progress,

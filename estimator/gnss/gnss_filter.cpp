@@ -523,17 +523,8 @@ std::vector<GnssFilter::Candidate> GnssFilter::candidates(const GnssEpoch& epoch
       }
     }
     if (c.usable) {
-      // The code variance of SPP (spp.cpp code_variance): noise, ephemeris, group delay and
-      // the broadcast models' errors.
-      const SppOptions& so = spp_options_;
-      const double el = c.look.elevation_rad;
-      const double iono = so.iono_error_fraction * s.code.iono_scale * c.atmosphere.ionosphere_l1_m;
-      const double tropo = so.tropo_error_zenith_m / (std::sin(el) + 0.1);
       const double variance =
-          measurement_variance(so.noise, Observable::code, s.sat.system, el, s.code.cn0_dbhz) *
-              s.code.noise_factor * s.code.noise_factor +
-          satellite->state.variance_m2 + so.code_bias_sigma_m * so.code_bias_sigma_m +
-          iono * iono + (so.atmosphere.troposphere ? tropo * tropo : 0.0);
+          code_variance(spp_options_, s.code, *satellite, c.look.elevation_rad, c.atmosphere);
       c.pseudorange = make_pseudorange_term(s.code, *satellite, c.atmosphere, variance);
       if (!c.pseudorange) {
         c.usable = false;

@@ -151,14 +151,7 @@ double weighted_ssr(const Eigen::VectorXd& residual, const Eigen::VectorXd& vari
 
 double code_variance(const Context& ctx, const Candidate& c, double elevation_rad,
                      const AtmosphereDelays& atmosphere) {
-  const SppOptions& o = ctx.options;
-  const double measurement = measurement_variance(o.noise, Observable::code, c.code.sat.system,
-                                                  elevation_rad, c.code.cn0_dbhz) *
-                             c.code.noise_factor * c.code.noise_factor;
-  const double iono = o.iono_error_fraction * c.code.iono_scale * atmosphere.ionosphere_l1_m;
-  const double tropo = o.tropo_error_zenith_m / (std::sin(elevation_rad) + 0.1);
-  return measurement + c.satellite.state.variance_m2 + o.code_bias_sigma_m * o.code_bias_sigma_m +
-         iono * iono + (o.atmosphere.troposphere ? tropo * tropo : 0.0);
+  return code_variance(ctx.options, c.code, c.satellite, elevation_rad, atmosphere);
 }
 
 // Pseudorange rows of the active candidates at one linearisation point; candidates below the
@@ -660,6 +653,19 @@ SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
 
   if (solution.valid() && options.velocity) solve_velocity(candidates, used, ctx, solution);
   return solution;
+}
+
+
+double code_variance(const SppOptions& o, const CodeMeasurement& code,
+                     const SatelliteAtTransmission& satellite, double elevation_rad,
+                     const AtmosphereDelays& atmosphere) {
+  const double measurement = measurement_variance(o.noise, Observable::code, code.sat.system,
+                                                  elevation_rad, code.cn0_dbhz) *
+                             code.noise_factor * code.noise_factor;
+  const double iono = o.iono_error_fraction * code.iono_scale * atmosphere.ionosphere_l1_m;
+  const double tropo = o.tropo_error_zenith_m / (std::sin(elevation_rad) + 0.1);
+  return measurement + satellite.state.variance_m2 + o.code_bias_sigma_m * o.code_bias_sigma_m +
+         iono * iono + (o.atmosphere.troposphere ? tropo * tropo : 0.0);
 }
 
 }  // namespace livgo::gnss

@@ -141,6 +141,13 @@ struct SppSolution {
 
 // One epoch. `initial_position` (ECEF) speeds up convergence and lets the elevation mask act
 // from the first iteration; without it the solver starts at the earth's centre.
+// The variance SPP weights a pseudorange with (RTKLIB varerr + the pntpos extras): noise
+// model, ephemeris (URA), group delay, and the broadcast ionosphere and troposphere models'
+// errors. The filters use the same.
+double code_variance(const SppOptions& options, const CodeMeasurement& code,
+                     const SatelliteAtTransmission& satellite, double elevation_rad,
+                     const AtmosphereDelays& atmosphere);
+
 SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
                       const SppOptions& options,
                       const std::optional<Eigen::Vector3d>& initial_position = std::nullopt);

@@ -1,5 +1,5 @@
-// `livgo map --config F --bag B -o OUT`: a trajectory and a point map from a log (LIO for now;
-// the fusion issue adds GNSS and the visual update behind gnss.enable / visual.enable).
+// `livgo map --config F --bag B [--obs F --nav F ...] -o OUT`: a trajectory and a point map
+// from a log; with gnss.enable, georeferenced by the tightly coupled GNSS fusion.
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -18,6 +18,7 @@ namespace {
 struct MapArgs {
   ConfigArgs config;
   std::string bag;
+  std::vector<std::string> obs, nav;
   std::string output;
   double duration = 0.0;
   bool force = false;
@@ -30,6 +31,10 @@ void register_map_command(CLI::App& app) {
   args->config.add_to(*cmd);
   cmd->add_option("--bag", args->bag, "ROS1 bag with the IMU and LiDAR topics of rig.topics")
       ->required();
+  cmd->add_option("--obs", args->obs,
+                  "RINEX observation file(s) of the GNSS receiver (instead of the bag's topic)");
+  cmd->add_option("--nav", args->nav,
+                  "RINEX navigation file(s) (instead of the bag's broadcast ephemerides)");
   cmd->add_option("-o,--output", args->output,
                   "output folder (created; must not exist unless --force)")
       ->required();
@@ -39,6 +44,8 @@ void register_map_command(CLI::App& app) {
     ProgramOptions options = load_program_options(args->config.config_file, args->config.overrides);
     pipeline::MapRequest request;
     request.bag_path = args->bag;
+    request.obs_paths = args->obs;
+    request.nav_paths = args->nav;
     request.output_dir = args->output;
     request.replace_existing = args->force;
     if (args->duration > 0) request.max_duration_s = args->duration;
@@ -56,6 +63,10 @@ void register_map_command(CLI::App& app) {
                 s.output_dir.c_str(), s.frames, s.frames_ok, s.frames_imu_only, s.frames_skipped,
                 s.log_seconds, s.path_length_m, s.map_points, s.frame_timing.median_ms,
                 s.frame_timing.p95_ms, s.wall_seconds);
+    if (!s.gnss_status.empty()) {
+      std::printf("GNSS: %s; %zu epochs fused, %zu mode switches\n", s.gnss_status.c_str(),
+                  s.gnss_epochs_fused, s.mode_switches);
+    }
   });
 }
 

@@ -62,21 +62,73 @@ TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
   EXPECT_EQ(cloud.size(), summary.map_points);
 }
 
-TEST(MapPipeline, GnssSwitchIsReportedNotIgnored) {
+// The fusion end to end on the 20 s campus log: DTW and the alignment start the GNSS updates
+// once the walker has covered enough ground, and the outputs are georeferenced.
+TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
   LIVGO_REQUIRE_LIO_LOG();
   const std::string log = test::lio_log_dir();
   auto options = options_for(log);
   options.estimator.gnss.enable = true;
+  const fs::path out = scratch("gnss_fusion");
   pipeline::MapRequest request;
   request.bag_path = log + "/log.bag";
-  request.output_dir = scratch("gnss_switch").string();
+  request.output_dir = out.string();
+  Progress progress;
+  CancelToken cancel;
+  const auto summary = pipeline::run_map(request, options, progress, cancel);
+  ASSERT_TRUE(summary.georeferenced) << summary.gnss_status;
+  EXPECT_GT(summary.gnss_epochs_fused, 20u);
+  for (const char* f : {"trajectory_enu.tum", "trajectory.kml", "trajectory.geojson",
+                        "georef.json", "gnss.csv"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const eval::LogTruth truth = eval::read_log_truth(log);
+  const auto georef = nlohmann::json::parse(std::ifstream(out / "georef.json"));
+  const double offset = georef["time_offset_s"].get<double>();
+  std::cout << "campus 20 s: GNSS time offset " << offset << " s (truth "
+            << truth.gnss_time_offset_s << ")\n";
+  EXPECT_NEAR(offset, truth.gnss_time_offset_s, 0.01);
+
+  // Absolute error in ENU, no alignment: the bootstrap's GNSS error, about a metre.
+  const eval::Trajectory enu = eval::read_tum((out / "trajectory_enu.tum").string());
+  ASSERT_TRUE(enu.enu_origin.has_value());
+  eval::EvalOptions eo;
+  eo.align = eval::AlignMode::none;
+  const auto r = eval::evaluate(truth.gt, enu, eo);
+  std::cout << "campus 20 s LIO+GNSS: ENU 3D RMSE " << r.ate_translation_m.rmse << " m\n";
+  EXPECT_GT(r.matched, 150u);
+  EXPECT_LT(r.ate_translation_m.rmse, 2.0);
+
+  const auto geojson = nlohmann::json::parse(std::ifstream(out / "trajectory.geojson"));
+  const auto& first = geojson["features"][0]["geometry"]["coordinates"][0];
+  EXPECT_NEAR(first[0].get<double>(), truth.gt.enu_origin->longitude_deg, 1e-3);  // lon first
+  EXPECT_NEAR(first[1].get<double>(), truth.gt.enu_origin->latitude_deg, 1e-3);
+  const auto stats = nlohmann::json::parse(std::ifstream(out / "stats.json"));
+  EXPECT_TRUE(stats["gnss"]["georeferenced"].get<bool>());
+  EXPECT_GT(stats["gnss"]["measurements"]["pseudorange"]["used"].get<int>(), 100);
+}
+
+// GNSS switched on but the bag has no GNSS topic: the run is LIO, and says why.
+TEST(MapPipeline, GnssWithoutGnssDataRunsAsLio) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  auto options = options_for(log);
+  options.estimator.gnss.enable = true;
+  options.estimator.rig.topics.gnss_meas = "/no/such/topic";
+  const fs::path out = scratch("gnss_missing");
+  pipeline::MapRequest request;
+  request.bag_path = log + "/log.bag";
+  request.output_dir = out.string();
   request.max_duration_s = 4.0;
   Progress progress;
   CancelToken cancel;
   const auto summary = pipeline::run_map(request, options, progress, cancel);
-  bool reported = false;
-  for (const auto& e : summary.events) reported |= e.find("gnss.enable") != std::string::npos;
-  EXPECT_TRUE(reported);
+  EXPECT_FALSE(summary.georeferenced);
+  EXPECT_NE(summary.gnss_status.find("/no/such/topic"), std::string::npos) << summary.gnss_status;
+  EXPECT_TRUE(fs::exists(out / "trajectory_local.tum"));
+  EXPECT_FALSE(fs::exists(out / "trajectory_enu.tum"));
+  const auto stats = nlohmann::json::parse(std::ifstream(out / "stats.json"));
+  EXPECT_FALSE(stats["gnss"]["georeferenced"].get<bool>());
 }
 
 TEST(MapPipeline, M3dgrPresetsAreCompleteConfigurations) {

@@ -1,0 +1,69 @@
+#pragma once
+// Least-squares alignment of the LIVO frame G to ENU with the GNSS lever arm (paper,
+// "Spatial Alignment"): for each synchronised epoch k
+//
+//   E_p_r,k = E_R_G (G_p_I,k + G_R_I,k I_t_r) + E_p_G
+//
+// G is gravity-aligned up to the estimated gravity direction, so E_R_G is the rotation taking
+// G's gravity onto ENU's down followed by a yaw: four pose unknowns (yaw, E_p_G) and the lever
+// arm I_t_r, which has a prior (the rig's guess) because straight-line motion does not
+// observe it. Gauss-Newton from a 2D Kabsch yaw; weighted by each epoch's position covariance.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+
+namespace livgo::fusion {
+
+struct AlignmentSample {
+  Eigen::Matrix3d G_R_I = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d G_p_I = Eigen::Vector3d::Zero();
+  Eigen::Vector3d E_p_r = Eigen::Vector3d::Zero();            // antenna in ENU (GNSS)
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  // of E_p_r, m^2
+};
+
+// YAML section `gnss_alignment`.
+struct AlignmentOptions {
+  int min_samples = 50;
+  double min_path_m = 15.0;        // horizontal extent of the LIVO path: yaw needs motion
+  double lever_arm_sigma_m = 0.5;  // prior around the rig's guess
+  bool estimate_lever_arm = true;  // false: the guess is used as is
+  int max_iterations = 20;
+  // Samples whose residual exceeds this many sigmas after a first fit are dropped, once.
+  double outlier_sigmas = 4.0;
+  void bind(ConfigSection& s);
+};
+
+struct AlignmentResult {
+  bool ok = false;
+  std::string reason;
+  Eigen::Matrix3d E_R_G = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d E_p_G = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  // I_t_r
+  double yaw_rad = 0.0;
+  // Of [yaw, E_p_G (3), lever arm (3)] from the weighted normal equations (scaled by the
+  // residual's variance factor when above 1).
+  Eigen::Matrix<double, 7, 7> covariance = Eigen::Matrix<double, 7, 7>::Zero();
+  double rms_m = 0.0;  // 3D residual RMS over the samples kept
+  int samples = 0;     // kept
+  int outliers = 0;
+};
+
+// The rotation taking `gravity_G` (the filter's gravity in G) onto (0, 0, -|g|) with no yaw of
+// its own (the shortest arc).
+Eigen::Matrix3d tilt_to_enu(const Eigen::Vector3d& gravity_G);
+
+// Residual of one sample, E_p_r - prediction, and its Jacobian over
+// [yaw, E_p_G, lever arm] (for the numerical-derivative test).
+Eigen::Vector3d alignment_residual(const AlignmentSample& s, const Eigen::Matrix3d& tilt,
+                                   double yaw, const Eigen::Vector3d& E_p_G,
+                                   const Eigen::Vector3d& lever_arm,
+                                   Eigen::Matrix<double, 3, 7>* jacobian = nullptr);
+
+AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
+                             const Eigen::Vector3d& gravity_G,
+                             const Eigen::Vector3d& lever_arm_guess,
+                             const AlignmentOptions& options);
+
+}  // namespace livgo::fusion

@@ -1,0 +1,520 @@
+#include "estimator/fusion/gnss_fusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/lie.hpp"
+#include "core/rtklib/atmosphere.hpp"
+#include "core/rtklib/navigation.hpp"
+#include "estimator/fusion/gnss_update_model.hpp"
+#include "estimator/gnss/integrity.hpp"
+
+namespace livgo::fusion {
+
+namespace idx = esikf::idx;
+using gnss::MeasurementType;
+using gnss::Outcome;
+
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+size_t type_index(MeasurementType type) { return static_cast<size_t>(type); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
+  return v[mid];
+}
+
+}  // namespace
+
+const char* to_string(Rejection rejection) {
+  switch (rejection) {
+    case Rejection::dual:
+      return "dual";
+    case Rejection::chi2:
+      return "chi2";
+    case Rejection::none:
+      return "none";
+  }
+  return "?";
+}
+
+const char* to_string(FusionMode mode) {
+  switch (mode) {
+    case FusionMode::none:
+      return "none";
+    case FusionMode::A:
+      return "A";
+    case FusionMode::B:
+      return "B";
+  }
+  return "?";
+}
+
+void GnssFusionOptions::bind(ConfigSection& s) {
+  s.field("enable", enable, "tightly coupled GNSS updates (needs GNSS topics or --obs/--nav)");
+  s.field("use_doppler", use_doppler, "Doppler rows");
+  s.field("use_tdcp", use_tdcp, "fixed-anchor TDCP rows");
+  s.field("use_pseudorange", use_pseudorange, "pseudorange rows (absolute position, clocks)");
+  s.field("rejection", rejection,
+          EnumNames<Rejection>{{"dual", Rejection::dual},
+                               {"chi2", Rejection::chi2},
+                               {"none", Rejection::none}},
+          "dual: Mode A/B by degeneracy; chi2: always gate; none: no RAIM, no gate");
+  s.field("chi2_probability", chi2_probability, "Mode A gate probability (1 dof)");
+  s.field("mode_threshold", mode_threshold,
+          "lambda_th on the smoothed lambda_min, m^-2; <= 0: degeneracy.threshold");
+  s.field("max_rejected_fraction", max_rejected_fraction,
+          "Mode A rejecting more of an epoch's pseudoranges than this ...");
+  s.field("max_rejecting_epochs", max_rejecting_epochs, "... this many epochs in a row: Mode B");
+  s.field("max_latency_s", max_latency_s, "how late a GNSS epoch may arrive after its time");
+  s.field("init_retry_s", init_retry_s, "bootstrap: seconds between initialisation attempts");
+  s.field("bootstrap_window_s", bootstrap_window_s, "bootstrap: GNSS history kept, s");
+  s.field("clock_reseed_m", clock_reseed_m, "common pseudorange innovation that re-seeds a clock");
+  s.field("clock_reseed_sigma_m", clock_reseed_sigma_m, "clock sigma after a re-seed");
+  s.section("spp", spp);
+  s.section("bootstrap_filter", bootstrap_filter);
+  s.section("time_calibration", time_calibration);
+  s.section("alignment", alignment);
+}
+
+GnssFusion::GnssFusion(GnssFusionOptions options, Eigen::Vector3d lever_arm_guess,
+                       double default_mode_threshold)
+    : options_(std::move(options)),
+      lever_arm_guess_(std::move(lever_arm_guess)),
+      mode_threshold_(options_.mode_threshold > 0.0 ? options_.mode_threshold
+                                                    : default_mode_threshold),
+      navigation_(std::make_unique<rtk::Navigation>()),
+      slips_(options_.bootstrap_filter.cycle_slip) {
+  // The filters keep a reference to the navigation set: it stays this object, reassigned.
+  bootstrap_filter_ =
+      std::make_unique<gnss::GnssFilter>(*navigation_, options_.spp, options_.bootstrap_filter);
+}
+
+GnssFusion::~GnssFusion() = default;
+
+// ---- navigation data ------------------------------------------------------------------------
+
+void GnssFusion::add_ephemeris(const rtk::KeplerEphemeris& e) {
+  if (navigation_fixed_) return;
+  // Drivers repeat the broadcast every few seconds: keep one record per (satellite, toe, iode).
+  for (const auto& k : kepler_) {
+    if (k.sat == e.sat && k.toe == e.toe && k.iode == e.iode) return;
+  }
+  kepler_.push_back(e);
+  navigation_dirty_ = true;
+}
+
+void GnssFusion::add_glonass_ephemeris(const rtk::GlonassEphemeris& e) {
+  if (navigation_fixed_) return;
+  for (const auto& g : glonass_) {
+    if (g.sat == e.sat && g.toe == e.toe) return;
+  }
+  glonass_.push_back(e);
+  navigation_dirty_ = true;
+}
+
+void GnssFusion::add_iono(const rtk::KlobucharParameters& klobuchar) {
+  if (navigation_fixed_) return;
+  klobuchar_ = klobuchar;
+  navigation_dirty_ = true;
+}
+
+void GnssFusion::set_navigation(rtk::Navigation navigation) {
+  *navigation_ = std::move(navigation);
+  navigation_fixed_ = true;
+  navigation_dirty_ = false;
+}
+
+const rtk::Navigation& GnssFusion::navigation() {
+  if (navigation_dirty_ && !navigation_fixed_) {
+    *navigation_ = rtk::make_navigation(kepler_, glonass_, klobuchar_);
+    navigation_dirty_ = false;
+  }
+  return *navigation_;
+}
+
+// ---- bootstrap ------------------------------------------------------------------------------
+
+void GnssFusion::add_livo(const LivoSample& sample) {
+  if (georeferenced()) return;
+  if (!livo_.empty() && !(livo_.back().t < sample.t)) return;
+  livo_.push_back(sample);
+  while (livo_.size() > 2 &&
+         diff_seconds(sample.t, livo_.front().t) > options_.bootstrap_window_s + 5.0) {
+    livo_.pop_front();
+  }
+}
+
+std::optional<LivoSample> GnssFusion::livo_at(Time t) const {
+  if (livo_.size() < 2 || t < livo_.front().t || livo_.back().t < t) return std::nullopt;
+  const auto after = std::lower_bound(livo_.begin(), livo_.end(), t,
+                                      [](const LivoSample& s, Time v) { return s.t < v; });
+  if (after == livo_.begin()) return *after;
+  const LivoSample& a = *(after - 1);
+  const LivoSample& b = *after;
+  const double span = diff_seconds(b.t, a.t);
+  const double w = span > 0.0 ? diff_seconds(t, a.t) / span : 0.0;
+  LivoSample s;
+  s.t = t;
+  s.R = a.R * so3::exp(w * so3::log(a.R.transpose() * b.R));
+  s.p = (1.0 - w) * a.p + w * b.p;
+  s.v = (1.0 - w) * a.v + w * b.v;
+  s.omega = (1.0 - w) * a.omega + w * b.omega;
+  return s;
+}
+
+bool GnssFusion::add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector3d& gravity_G) {
+  if (georeferenced()) return false;
+  ++bootstrap_epochs_;
+  navigation();  // rebuilt before the filter reads it
+  const gnss::FilterEpoch f = bootstrap_filter_->process(epoch);
+  if (!f.valid() || !f.spp.valid()) {
+    if (bootstrap_.empty()) {
+      bootstrap_status_ = "no GNSS solution yet (" + std::string(gnss::to_string(f.status)) +
+                          (f.note.empty() ? "" : ": " + f.note) + "; SPP " +
+                          gnss::to_string(f.spp.status) + ")";
+    }
+  } else {
+    if (!enu_) enu_.emplace(geo::ecef_to_geodetic(f.position_ecef));
+    const Eigen::Matrix3d& R = enu_->rotation_from_ecef();
+    BootstrapEpoch b;
+    b.t_gnss = epoch.t;
+    b.antenna_enu = enu_->from_ecef(f.position_ecef);
+    b.covariance = R * f.position_covariance * R.transpose();
+    b.has_speed = f.spp.has_velocity;
+    b.speed_mps = f.velocity_ecef.norm();
+    bootstrap_.push_back(b);
+    while (diff_seconds(epoch.t, bootstrap_.front().t_gnss) > options_.bootstrap_window_s) {
+      bootstrap_.pop_front();
+    }
+  }
+  if (bootstrap_.empty()) return false;
+  if (last_attempt_ && diff_seconds(epoch.t, *last_attempt_) < options_.init_retry_s) return false;
+  last_attempt_ = epoch.t;
+  return try_initialize(gravity_G, epoch.t);
+}
+
+bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss) {
+  ++init_attempts_;
+  if (livo_.size() < 2) {
+    bootstrap_status_ = "no LIVO frames yet";
+    return false;
+  }
+  // Speeds on one axis of seconds; the antenna's, so the lever arm's rotation term matches.
+  const Time t0 = livo_.front().t;
+  std::vector<SpeedSample> livo_speed, gnss_speed;
+  for (const auto& s : livo_) {
+    const Eigen::Vector3d v = s.v + s.R * s.omega.cross(lever_arm_guess_);
+    livo_speed.push_back({diff_seconds(s.t, t0), v.norm()});
+  }
+  for (const auto& b : bootstrap_) {
+    if (b.has_speed) gnss_speed.push_back({diff_seconds(b.t_gnss, t0), b.speed_mps});
+  }
+  const TimeOffsetEstimate offset =
+      estimate_time_offset(livo_speed, gnss_speed, options_.time_calibration);
+  if (!offset.ok) {
+    bootstrap_status_ = "time calibration: " + offset.reason;
+    return false;
+  }
+  std::vector<AlignmentSample> samples;
+  for (const auto& b : bootstrap_) {
+    const auto s = livo_at(b.t_gnss.add_seconds(-offset.offset_s));
+    if (!s) continue;
+    AlignmentSample a;
+    a.G_R_I = s->R;
+    a.G_p_I = s->p;
+    a.E_p_r = b.antenna_enu;
+    a.covariance = b.covariance;
+    samples.push_back(a);
+  }
+  const AlignmentResult alignment =
+      align_to_enu(samples, gravity_G, lever_arm_guess_, options_.alignment);
+  if (!alignment.ok) {
+    bootstrap_status_ = "alignment: " + alignment.reason;
+    return false;
+  }
+  Georeference g;
+  g.enu_origin = enu_->origin();
+  g.time_offset_s = offset.offset_s;
+  g.time_calibration = offset;
+  g.alignment = alignment;
+  g.initialized_at = now_gnss.add_seconds(-offset.offset_s);
+  georeference_ = g;
+  G_to_ecef_ = gnss::local_to_ecef(alignment.E_R_G, alignment.E_p_G, *enu_);
+  bootstrap_status_.clear();
+  bootstrap_.clear();
+  livo_.clear();
+  bootstrap_filter_.reset();
+  return true;
+}
+
+Time GnssFusion::livo_time(const GnssEpoch& epoch) const {
+  return epoch.t.add_seconds(georeference_ ? -georeference_->time_offset_s : 0.0);
+}
+
+Eigen::Vector3d GnssFusion::to_enu(const Eigen::Vector3d& G_p) const {
+  return georeference_->alignment.E_R_G * G_p + georeference_->alignment.E_p_G;
+}
+Eigen::Matrix3d GnssFusion::to_enu_rotation(const Eigen::Matrix3d& G_R) const {
+  return georeference_->alignment.E_R_G * G_R;
+}
+
+// ---- updates --------------------------------------------------------------------------------
+
+void GnssFusion::initialize_clocks(const gnss::SppSolution& spp, esikf::State& x,
+                                   esikf::Covariance& P) const {
+  // Fresh clocks carry no correlation with the rest of the state.
+  auto seed = [&](int column, double value, double sigma) {
+    P.row(column).setZero();
+    P.col(column).setZero();
+    P(column, column) = sigma * sigma;
+    return value;
+  };
+  const double position_sigma = std::sqrt(std::max(spp.position_covariance.trace(), 1.0));
+  for (int k = 0; k < kNumClockSystems; ++k) {
+    if (clock_initialized_[static_cast<size_t>(k)] || !spp.clock_estimated[static_cast<size_t>(k)]) {
+      continue;
+    }
+    x.clock_bias_m[k] = seed(idx::clock + k, spp.clock_bias_m[k], 2.0 * position_sigma);
+  }
+}
+
+GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d& gyro,
+                                   double lambda_min, esikf::State& x, esikf::Covariance& P,
+                                   const esikf::IteratedUpdateOptions& update_options) {
+  GnssEpochReport report;
+  report.t_gnss = epoch.t;
+  report.t_livo = x.t;
+  report.lambda_min = lambda_min;
+  const Georeference& g = *georeference_;
+  const rtk::Navigation& nav = navigation();
+  const AntennaGeometry geometry{G_to_ecef_, g.alignment.lever_arm, gyro};
+  const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
+
+  // RAIM screening from the predicted antenna position (paper: "GNSS Internal Integrity").
+  const gnss::SppSolution spp = gnss::solve_spp(epoch, nav, options_.spp, antenna.position);
+  const gnss::SlipReport slips = slips_.update(epoch);
+  const bool fresh_drift = !std::any_of(clock_initialized_.begin(), clock_initialized_.end(),
+                                        [](bool b) { return b; });
+  initialize_clocks(spp, x, P);
+  if (fresh_drift && spp.has_velocity) {
+    P.row(idx::drift).setZero();
+    P.col(idx::drift).setZero();
+    P(idx::drift, idx::drift) = 0.5 * 0.5;
+    x.clock_drift_mps = spp.clock_drift_mps;
+  }
+  for (int k = 0; k < kNumClockSystems; ++k) {
+    if (spp.clock_estimated[static_cast<size_t>(k)]) clock_initialized_[static_cast<size_t>(k)] = true;
+  }
+
+  // Mode.
+  FusionMode mode = FusionMode::B;
+  if (options_.rejection == Rejection::chi2 ||
+      (options_.rejection == Rejection::dual && lambda_min >= mode_threshold_)) {
+    mode = FusionMode::A;
+  }
+  if (mode == FusionMode::A && rejecting_epochs_ >= options_.max_rejecting_epochs) {
+    mode = FusionMode::B;
+    report.mode_forced_b = true;
+  }
+  report.mode = mode;
+
+  const double dt_code =
+      last_code_update_ ? std::max(1e-3, diff_seconds(x.t, *last_code_update_)) : 1.0;
+  const double code_scale =
+      std::max(1.0, options_.bootstrap_filter.code_correlation_time_s / dt_code);
+  const double dt_anchor = last_update_ ? diff_seconds(x.t, *last_update_) : 0.0;
+  const bool anchor_usable = last_update_ && dt_anchor > 0.0 &&
+                             dt_anchor <= options_.bootstrap_filter.cycle_slip.doppler_max_interval_s;
+  const rtk::KlobucharParameters klobuchar = rtk::klobuchar_parameters(nav);
+  auto& counts = report.counts;
+  auto count = [&](MeasurementType type, Outcome outcome) { counts[type_index(type)].add(outcome); };
+
+  std::vector<GnssRow> rows;
+  std::map<SatelliteId, AnchorSatellite> next_anchor;
+  for (const gnss::SppSatellite& s : spp.satellites) {
+    const bool raim_excluded = s.exclusion == gnss::Exclusion::raim;
+    if (s.exclusion != gnss::Exclusion::none && !raim_excluded &&
+        s.exclusion != gnss::Exclusion::low_elevation) {
+      const bool masked = s.exclusion == gnss::Exclusion::low_cn0 ||
+                          s.exclusion == gnss::Exclusion::unhealthy;
+      count(MeasurementType::pseudorange, masked ? Outcome::masked : Outcome::unavailable);
+      continue;
+    }
+    const GnssObservation* primary = nullptr;
+    for (const GnssObservation& o : epoch.observations) {
+      if (o.sat == s.sat && o.code == s.code.code) primary = &o;
+    }
+    const std::optional<ClockSystem> clock = clock_system_of(s.sat.system);
+    if (!primary || !clock || !clock_initialized_[static_cast<size_t>(*clock)]) {
+      count(MeasurementType::pseudorange, Outcome::unavailable);
+      continue;
+    }
+    const auto satellite =
+        gnss::satellite_at_transmission(nav, s.sat, epoch.t, primary->pseudorange_m, 1);
+    if (!satellite) {
+      count(MeasurementType::pseudorange, Outcome::unavailable);
+      continue;
+    }
+    const rtk::AzEl look = rtk::azimuth_elevation(antenna.position, satellite->state.position_ecef);
+    if (gnss::apply_mask(options_.spp.mask, s.code.cn0_dbhz, look.elevation_rad) !=
+        gnss::MaskResult::pass) {
+      count(MeasurementType::pseudorange, Outcome::masked);
+      continue;
+    }
+    ++report.satellites;
+    next_anchor[s.sat] = AnchorSatellite{*primary, *satellite};
+    if (raim_excluded && options_.rejection != Rejection::none) {
+      count(MeasurementType::pseudorange, Outcome::raim);
+      count(MeasurementType::doppler, Outcome::raim);
+      count(MeasurementType::tdcp, Outcome::raim);
+      continue;
+    }
+    const gnss::AtmosphereDelays atmosphere = gnss::atmosphere_delays(
+        klobuchar, epoch.t, antenna.position, look, options_.spp.atmosphere);
+    if (options_.use_pseudorange) {
+      const double variance =
+          gnss::code_variance(options_.spp, s.code, *satellite, look.elevation_rad, atmosphere);
+      if (auto term = gnss::make_pseudorange_term(s.code, *satellite, atmosphere, variance)) {
+        GnssRow row;
+        row.type = RowType::pseudorange;
+        row.sat = s.sat;
+        row.pseudorange = *term;
+        row.variance_scale = code_scale;
+        rows.push_back(row);
+      }
+    }
+    if (options_.use_doppler && std::isfinite(primary->doppler_hz)) {
+      const bool doppler_raim = spp.has_velocity && s.exclusion == gnss::Exclusion::none &&
+                                !s.doppler_used && options_.rejection != Rejection::none;
+      const double variance = gnss::measurement_variance(
+          options_.spp.noise, gnss::Observable::doppler, s.sat.system, look.elevation_rad,
+          primary->cn0_dbhz);
+      if (doppler_raim) {
+        count(MeasurementType::doppler, Outcome::raim);
+      } else if (auto term = gnss::make_doppler_term(*primary, *satellite, variance)) {
+        GnssRow row;
+        row.type = RowType::doppler;
+        row.sat = s.sat;
+        row.doppler = *term;
+        rows.push_back(row);
+      }
+    }
+    if (options_.use_tdcp && std::isfinite(primary->carrier_phase_cycles)) {
+      const auto a = anchor_satellites_.find(s.sat);
+      if (!anchor_usable || a == anchor_satellites_.end() ||
+          !slips.is_continuous(s.sat, primary->code)) {
+        count(MeasurementType::tdcp, Outcome::slip);
+      } else {
+        const double rate = options_.bootstrap_filter.tdcp_rate_sigma_mps * dt_anchor;
+        const double variance =
+            2.0 * gnss::measurement_variance(options_.spp.noise, gnss::Observable::phase,
+                                             s.sat.system, look.elevation_rad, primary->cn0_dbhz) +
+            rate * rate;
+        if (auto term = gnss::make_tdcp_term(a->second.observation, a->second.satellite, *primary,
+                                             *satellite, variance)) {
+          GnssRow row;
+          row.type = RowType::tdcp;
+          row.sat = s.sat;
+          row.tdcp = *term;
+          rows.push_back(row);
+        }
+      }
+    }
+  }
+
+  // Prior innovations: clock re-seeding and the gate.
+  std::vector<RowLinearization> prior;
+  prior.reserve(rows.size());
+  for (const auto& row : rows) prior.push_back(linearize_row(row, x, antenna, anchor_));
+  {
+    std::array<std::vector<double>, kNumClockSystems> innovations;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (rows[i].type == RowType::pseudorange) {
+        innovations[static_cast<size_t>(rows[i].pseudorange.clock)].push_back(prior[i].residual);
+      }
+    }
+    for (int k = 0; k < kNumClockSystems; ++k) {
+      const auto& v = innovations[static_cast<size_t>(k)];
+      if (v.size() < 2) continue;
+      const double m = median(v);
+      if (std::abs(m) <= options_.clock_reseed_m) continue;
+      x.clock_bias_m[k] += m;
+      P(idx::clock + k, idx::clock + k) += options_.clock_reseed_sigma_m * options_.clock_reseed_sigma_m;
+      report.clock_reseeded = true;
+      report.note = "receiver clock re-seeded by " + std::to_string(m) + " m";
+      for (size_t i = 0; i < rows.size(); ++i) {
+        if (rows[i].type == RowType::pseudorange &&
+            static_cast<int>(rows[i].pseudorange.clock) == k) {
+          prior[i].residual -= m;
+        }
+      }
+    }
+  }
+  const std::vector<int>& columns = gnss_columns();
+  Eigen::MatrixXd Pg(columns.size(), columns.size());
+  for (size_t i = 0; i < columns.size(); ++i) {
+    for (size_t j = 0; j < columns.size(); ++j) Pg(i, j) = P(columns[i], columns[j]);
+  }
+  gnss::ChiSquareThresholds thresholds(options_.chi2_probability);
+  const double threshold = thresholds(1);
+  std::vector<GnssRow> accepted;
+  int code_rows = 0, code_rejected = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const MeasurementType type = rows[i].type == RowType::pseudorange ? MeasurementType::pseudorange
+                                 : rows[i].type == RowType::doppler   ? MeasurementType::doppler
+                                                                      : MeasurementType::tdcp;
+    if (type == MeasurementType::pseudorange) ++code_rows;
+    if (mode == FusionMode::A) {
+      const double v = prior[i].variance / rows[i].variance_scale;
+      const double S = (prior[i].jacobian * Pg * prior[i].jacobian.transpose())(0, 0) + v;
+      if (!(prior[i].residual * prior[i].residual < threshold * S)) {
+        count(type, Outcome::gate);
+        if (type == MeasurementType::pseudorange) ++code_rejected;
+        continue;
+      }
+    }
+    count(type, Outcome::used);
+    accepted.push_back(rows[i]);
+  }
+  if (mode == FusionMode::A && code_rows >= 4 &&
+      code_rejected > options_.max_rejected_fraction * code_rows) {
+    ++rejecting_epochs_;
+  } else if (mode == FusionMode::B || code_rows >= 4) {
+    rejecting_epochs_ = 0;
+  }
+
+  const bool has_code = std::any_of(accepted.begin(), accepted.end(), [](const GnssRow& r) {
+    return r.type == RowType::pseudorange;
+  });
+  if (!accepted.empty()) {
+    const esikf::State before = x;
+    const esikf::Covariance before_cov = P;
+    GnssUpdateModel model(std::move(accepted), geometry, anchor_);
+    const esikf::UpdateResult u = esikf::iterated_update(x, P, model, update_options);
+    if (!esikf::is_valid(x) || !P.allFinite()) {
+      x = before;
+      P = before_cov;
+      report.note = "GNSS update produced an invalid state; kept the prior";
+    } else {
+      report.applied = u.applied;
+    }
+  }
+  if (has_code && report.applied) last_code_update_ = x.t;
+  // The posterior becomes the next epoch's fixed TDCP anchor.
+  anchor_.antenna_ecef = antenna_in_ecef(x, geometry).position;
+  anchor_.clock_bias_m = x.clock_bias_m;
+  anchor_satellites_ = std::move(next_anchor);
+  last_update_ = x.t;
+  report.antenna_enu = G_to_ecef_.rotation.transpose() *
+                           (anchor_.antenna_ecef - G_to_ecef_.translation);
+  report.antenna_enu = to_enu(report.antenna_enu);
+  return report;
+}
+
+}  // namespace livgo::fusion

@@ -1,0 +1,208 @@
+#pragma once
+// Tightly coupled GNSS for the ESIKF (paper, "Preprocess", "GNSS Update", "Hierarchical
+// Integrity Monitoring"). One object per run; the Estimator feeds it and calls it at the
+// right times, it never does I/O.
+//
+// Before the georeference is known (bootstrap):
+//   every GNSS epoch goes through the GNSS-only filter (SPP + RAIM, Doppler, TDCP), and every
+//   LIVO frame is recorded; once the platform has moved enough, DTW on the speed sequences
+//   gives the GNSS-to-LIVO time offset, then least squares gives E_R_G, E_p_G and the lever
+//   arm (time_calibration.hpp, enu_alignment.hpp). Failed attempts keep their reason.
+// After: each epoch (at its LIVO time, offset removed) is screened by SPP + RAIM, and its
+//   pseudorange, Doppler and TDCP rows go through the dual-mode rejection (Mode A: chi-square
+//   against the LIVO prior when the smoothed lambda_min is at or above the threshold; Mode B:
+//   all RAIM passed) into the iterated update.
+#include <Eigen/Core>
+#include <array>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/geodesy/enu_frame.hpp"
+#include "core/gnss.hpp"
+#include "core/rtklib/ephemeris.hpp"
+#include "core/rtklib/rtklib_adapter.hpp"
+#include "estimator/esikf/iterated_update.hpp"
+#include "estimator/esikf/state.hpp"
+#include "estimator/fusion/enu_alignment.hpp"
+#include "estimator/fusion/time_calibration.hpp"
+#include "estimator/gnss/gnss_filter.hpp"
+#include "estimator/gnss/spp.hpp"
+
+namespace livgo::fusion {
+
+enum class Rejection : std::uint8_t {
+  dual,  // Mode A / Mode B by the degeneracy measure (the paper)
+  chi2,  // always Mode A
+  none,  // no RAIM exclusion, no gate: every measurement that passes the masks (ablation)
+};
+const char* to_string(Rejection rejection);
+
+// YAML section `gnss`.
+struct GnssFusionOptions {
+  bool enable = false;
+  bool use_doppler = true;
+  bool use_tdcp = true;
+  bool use_pseudorange = true;
+  Rejection rejection = Rejection::dual;
+  // Mode A's per-measurement gate, chi-square (1 dof) probability.
+  double chi2_probability = 0.999;
+  // lambda_th on the smoothed position lambda_min; <= 0: the `degeneracy` section's threshold.
+  double mode_threshold = 0.0;
+  // Mode A rejects measurements against the LIVO prior; when it rejects more than this
+  // fraction of an epoch's pseudoranges for max_rejecting_epochs in a row the prior is the
+  // suspect (drift), and the epoch is taken in Mode B.
+  double max_rejected_fraction = 0.6;
+  int max_rejecting_epochs = 20;
+  // How late a GNSS epoch may arrive after its time (the LiDAR frames wait this long).
+  double max_latency_s = 0.2;
+  // Bootstrap: how often an initialisation is attempted, and how much GNSS history is kept.
+  double init_retry_s = 2.0;
+  double bootstrap_window_s = 120.0;
+  // A common pseudorange innovation above this is a receiver clock jump: clocks re-seeded, m.
+  double clock_reseed_m = 50.0;
+  double clock_reseed_sigma_m = 10.0;
+
+  gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
+  gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
+  TimeCalibrationOptions time_calibration;
+  AlignmentOptions alignment;
+  void bind(ConfigSection& s);
+};
+
+// The result of the initialisation: what maps the LIVO world G to the earth.
+struct Georeference {
+  geo::Geodetic enu_origin;
+  double time_offset_s = 0.0;  // t_gnss - t_livo
+  TimeOffsetEstimate time_calibration;
+  AlignmentResult alignment;  // E_R_G, E_p_G, lever arm and their covariance
+  Time initialized_at;        // LIVO time
+};
+
+enum class FusionMode : std::uint8_t { none, A, B };
+const char* to_string(FusionMode mode);
+
+// What happened to one GNSS epoch after the georeference.
+struct GnssEpochReport {
+  Time t_gnss;  // receiver tag
+  Time t_livo;  // where the update was applied
+  FusionMode mode = FusionMode::none;
+  bool mode_forced_b = false;  // Mode A rejected too much for too long
+  double lambda_min = 0.0;     // smoothed position lambda_min at the epoch
+  bool applied = false;
+  bool clock_reseeded = false;
+  std::string note;
+  std::array<gnss::MeasurementCounts, 3> counts;  // by gnss::MeasurementType
+  int satellites = 0;
+  Eigen::Vector3d antenna_enu = Eigen::Vector3d::Zero();  // posterior
+};
+
+// One LIVO frame, as the bootstrap needs it.
+struct LivoSample {
+  Time t;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();  // body rate, bias removed
+};
+
+class GnssFusion {
+ public:
+  GnssFusion(GnssFusionOptions options, Eigen::Vector3d lever_arm_guess,
+             double default_mode_threshold);
+  ~GnssFusion();
+
+  const GnssFusionOptions& options() const { return options_; }
+
+  // Navigation data, in any order; later records of a satellite are added to its set.
+  void add_ephemeris(const rtk::KeplerEphemeris& ephemeris);
+  void add_glonass_ephemeris(const rtk::GlonassEphemeris& ephemeris);
+  void add_iono(const rtk::KlobucharParameters& klobuchar);
+  // A complete navigation set (RINEX nav files) replacing the above.
+  void set_navigation(rtk::Navigation navigation);
+
+  bool georeferenced() const { return georeference_.has_value(); }
+  const std::optional<Georeference>& georeference() const { return georeference_; }
+  // Why the bootstrap has not finished yet (empty once georeferenced).
+  const std::string& bootstrap_status() const { return bootstrap_status_; }
+
+  // Bootstrap: record a LIVO frame / a GNSS epoch. The epoch goes through the GNSS-only
+  // filter; then an initialisation is attempted when due, with `gravity_G` the filter's
+  // gravity. Returns true when this call georeferenced the run.
+  void add_livo(const LivoSample& sample);
+  bool add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector3d& gravity_G);
+
+  // The LIVO time of a GNSS epoch (after the georeference).
+  Time livo_time(const GnssEpoch& epoch) const;
+
+  // After the georeference: one epoch's update of x, P at its LIVO time. `gyro` is the
+  // measured body rate there, `lambda_min` the smoothed degeneracy measure.
+  GnssEpochReport update(const GnssEpoch& epoch, const Eigen::Vector3d& gyro, double lambda_min,
+                         esikf::State& x, esikf::Covariance& P,
+                         const esikf::IteratedUpdateOptions& update_options);
+
+  // Pose of the IMU in ENU from a G pose (after the georeference).
+  Eigen::Vector3d to_enu(const Eigen::Vector3d& G_p) const;
+  Eigen::Matrix3d to_enu_rotation(const Eigen::Matrix3d& G_R) const;
+
+  // Counts of what the bootstrap and the updates did.
+  int bootstrap_epochs() const { return bootstrap_epochs_; }
+  int init_attempts() const { return init_attempts_; }
+
+ private:
+  struct BootstrapEpoch {
+    Time t_gnss;
+    Eigen::Vector3d antenna_enu;
+    Eigen::Matrix3d covariance;
+    double speed_mps;
+    bool has_speed;
+  };
+  struct AnchorSatellite {
+    GnssObservation observation;
+    gnss::SatelliteAtTransmission satellite;
+  };
+
+  const rtk::Navigation& navigation();
+  bool try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss);
+  std::optional<LivoSample> livo_at(Time t) const;
+  void initialize_clocks(const gnss::SppSolution& spp, esikf::State& x, esikf::Covariance& P) const;
+
+  GnssFusionOptions options_;
+  Eigen::Vector3d lever_arm_guess_;
+  double mode_threshold_;
+
+  // Navigation data: records as received, the RTKLIB set rebuilt when they change.
+  std::vector<rtk::KeplerEphemeris> kepler_;
+  std::vector<rtk::GlonassEphemeris> glonass_;
+  rtk::KlobucharParameters klobuchar_{};
+  bool navigation_dirty_ = true;
+  bool navigation_fixed_ = false;  // set_navigation was called
+  std::unique_ptr<rtk::Navigation> navigation_;
+
+  // Bootstrap.
+  std::unique_ptr<gnss::GnssFilter> bootstrap_filter_;
+  std::optional<geo::EnuFrame> enu_;
+  std::deque<BootstrapEpoch> bootstrap_;
+  std::deque<LivoSample> livo_;
+  std::optional<Time> last_attempt_;
+  std::string bootstrap_status_ = "waiting for GNSS epochs";
+  int bootstrap_epochs_ = 0;
+  int init_attempts_ = 0;
+  std::optional<Georeference> georeference_;
+  gnss::LocalToEcef G_to_ecef_;
+
+  // Updates.
+  gnss::CycleSlipDetector slips_;
+  std::optional<Time> last_update_;    // LIVO time of the previous epoch's update
+  std::optional<Time> last_code_update_;
+  gnss::TdcpAnchor anchor_;
+  std::map<SatelliteId, AnchorSatellite> anchor_satellites_;
+  std::array<bool, kNumClockSystems> clock_initialized_{};
+  int rejecting_epochs_ = 0;
+};
+
+}  // namespace livgo::fusion

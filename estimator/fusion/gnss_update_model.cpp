@@ -1,0 +1,94 @@
+#include "estimator/fusion/gnss_update_model.hpp"
+
+namespace livgo::fusion {
+
+namespace idx = esikf::idx;
+
+namespace {
+// Positions of the blocks inside gnss_columns().
+constexpr int kRot = 0, kPos = 3, kVel = 6, kGyroBias = 9, kClock = 12,
+              kDrift = 12 + kNumClockSystems, kColumns = kDrift + 1;
+}  // namespace
+
+const std::vector<int>& gnss_columns() {
+  static const std::vector<int> columns = [] {
+    std::vector<int> c;
+    for (int i = 0; i < 3; ++i) c.push_back(idx::rot + i);
+    for (int i = 0; i < 3; ++i) c.push_back(idx::pos + i);
+    for (int i = 0; i < 3; ++i) c.push_back(idx::vel + i);
+    for (int i = 0; i < 3; ++i) c.push_back(idx::gyro_bias + i);
+    for (int i = 0; i < kNumClockSystems; ++i) c.push_back(idx::clock + i);
+    c.push_back(idx::drift);
+    return c;
+  }();
+  return columns;
+}
+
+gnss::AntennaKinematics antenna_in_ecef(const esikf::State& x, const AntennaGeometry& geometry) {
+  const Eigen::Vector3d omega = geometry.gyro - x.gyro_bias;
+  return gnss::to_ecef(gnss::antenna_kinematics(x.R, x.p, x.v, omega, geometry.lever_arm),
+                       geometry.G_to_ecef);
+}
+
+RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
+                               const gnss::AntennaKinematics& antenna,
+                               const gnss::TdcpAnchor& anchor) {
+  RowLinearization out;
+  out.jacobian = Eigen::Matrix<double, 1, Eigen::Dynamic>::Zero(1, kColumns);
+  // Position-type rows (pseudorange, TDCP) share the antenna-position chain.
+  auto position_row = [&](const Eigen::RowVector3d& d_position, const gnss::ClockRow& d_clock) {
+    out.jacobian.block<1, 3>(0, kRot) = d_position * antenna.dposition_drotation;
+    out.jacobian.block<1, 3>(0, kPos) = d_position * antenna.dposition_dposition;
+    out.jacobian.block<1, kNumClockSystems>(0, kClock) = d_clock;
+  };
+  switch (row.type) {
+    case RowType::pseudorange: {
+      const auto lin = gnss::linearize_pseudorange(row.pseudorange, antenna.position, x.clock_bias_m);
+      position_row(lin.d_position, lin.d_clock);
+      out.residual = lin.residual_m;
+      out.variance = lin.variance_m2;
+      break;
+    }
+    case RowType::tdcp: {
+      const auto lin = gnss::linearize_tdcp(row.tdcp, anchor, antenna.position, x.clock_bias_m);
+      position_row(lin.d_position, lin.d_clock);
+      out.residual = lin.residual_m;
+      out.variance = lin.variance_m2;
+      break;
+    }
+    case RowType::doppler: {
+      const auto lin = gnss::linearize_doppler(row.doppler, antenna.position, antenna.velocity,
+                                               x.clock_drift_mps);
+      out.jacobian.block<1, 3>(0, kRot) = lin.d_velocity * antenna.dvelocity_drotation;
+      out.jacobian.block<1, 3>(0, kVel) = lin.d_velocity * antenna.dvelocity_dvelocity;
+      // omega = gyro - b_g: d/d b_g = -d/d omega.
+      out.jacobian.block<1, 3>(0, kGyroBias) = -lin.d_velocity * antenna.dvelocity_domega;
+      out.jacobian(0, kDrift) = lin.d_drift;
+      out.residual = lin.residual_mps;
+      out.variance = lin.variance_m2s2;
+      break;
+    }
+  }
+  out.variance *= row.variance_scale;
+  return out;
+}
+
+bool GnssUpdateModel::linearize(const esikf::State& x, bool /*reassociate*/,
+                                esikf::Linearization& out) {
+  if (rows_.empty()) return false;
+  const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry_);
+  const int n = static_cast<int>(rows_.size());
+  out.residual.resize(n);
+  out.variance.resize(n);
+  out.jacobian.resize(n, kColumns);
+  out.columns = gnss_columns();
+  for (int i = 0; i < n; ++i) {
+    const RowLinearization lin = linearize_row(rows_[static_cast<size_t>(i)], x, antenna, anchor_);
+    out.residual[i] = lin.residual;
+    out.variance[i] = lin.variance;
+    out.jacobian.row(i) = lin.jacobian;
+  }
+  return true;
+}
+
+}  // namespace livgo::fusion

@@ -1,0 +1,243 @@
+#include "estimator/fusion/time_calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace livgo::fusion {
+
+void TimeCalibrationOptions::bind(ConfigSection& s) {
+  s.field("max_offset_s", max_offset_s, "search band: |t_gnss - t_livo| below this");
+  s.field("grid_s", grid_s, "LIVO speed resampling step for the DTW");
+  s.field("min_span_s", min_span_s, "GNSS speeds must cover at least this much time");
+  s.field("min_speed_range_mps", min_speed_range_mps,
+          "max - min GNSS speed needed (a constant speed has no timing)");
+  s.field("refine_window_s", refine_window_s, "+- around the DTW offset for the refinement");
+  s.field("max_rms_mps", max_rms_mps, "speed misfit at the refined offset above this: not trusted");
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string format(const char* text, double a, double b) {
+  char buffer[200];
+  std::snprintf(buffer, sizeof buffer, text, a, b);
+  return buffer;
+}
+
+// `!(a > b)` also rejects NaN times.
+bool increasing(const std::vector<SpeedSample>& s) {
+  for (size_t k = 1; k < s.size(); ++k)
+    if (!(s[k].t_s > s[k - 1].t_s)) return false;
+  return true;
+}
+
+// Linear interpolation, clamped to the end samples.
+double speed_at(const std::vector<SpeedSample>& s, double t) {
+  const auto hi = std::upper_bound(s.begin(), s.end(), t,
+                                   [](double v, const SpeedSample& x) { return v < x.t_s; });
+  if (hi == s.begin()) return s.front().speed_mps;
+  if (hi == s.end()) return s.back().speed_mps;
+  const auto lo = hi - 1;
+  const double w = (t - lo->t_s) / (hi->t_s - lo->t_s);
+  return lo->speed_mps + w * (hi->speed_mps - lo->speed_mps);
+}
+
+// Mean squared speed difference over the GNSS samples that land inside the LIVO span.
+struct Misfit {
+  double mse = kInf;
+  int samples = 0;
+};
+Misfit misfit(const std::vector<SpeedSample>& livo, const std::vector<SpeedSample>& gnss,
+              double offset) {
+  double sum = 0.0;
+  int n = 0;
+  for (const SpeedSample& g : gnss) {
+    const double t = g.t_s - offset;
+    if (t < livo.front().t_s || t > livo.back().t_s) continue;
+    const double d = g.speed_mps - speed_at(livo, t);
+    sum += d * d;
+    ++n;
+  }
+  return n > 0 ? Misfit{sum / n, n} : Misfit{};
+}
+
+// Banded DTW: GNSS samples are rows (every one matched, in order), the LIVO grid t0 + j*step
+// the columns, with open begin and end along the columns. Returns t_gnss - t_livo of every
+// cell on the best path; empty when no path fits in the band.
+std::vector<double> dtw_path_offsets(const std::vector<double>& grid, double t0, double step,
+                                     const std::vector<SpeedSample>& gnss, double band) {
+  // Only the band's columns [lo, hi] of each row are stored, rows one after the other.
+  struct Row {
+    long lo, hi;
+    size_t start;
+    double t, v;
+  };
+  std::vector<Row> rows;
+  size_t cells = 0;
+  const double last = static_cast<double>(grid.size() - 1);
+  for (const SpeedSample& g : gnss) {
+    const double lo = std::clamp(std::ceil((g.t_s - band - t0) / step - 1e-9), 0.0, last + 1);
+    const double hi = std::clamp(std::floor((g.t_s + band - t0) / step + 1e-9), -1.0, last);
+    // No LIVO time within the band: only GNSS samples beyond the LIVO span ends.
+    if (lo > hi) continue;
+    rows.push_back({static_cast<long>(lo), static_cast<long>(hi), cells, g.t_s, g.speed_mps});
+    cells += static_cast<size_t>(hi - lo + 1);
+  }
+  if (rows.empty()) return {};
+
+  std::vector<double> cost(cells, kInf);
+  auto at = [&](size_t i, long j) {
+    const Row& r = rows[i];
+    return j < r.lo || j > r.hi ? kInf : cost[r.start + static_cast<size_t>(j - r.lo)];
+  };
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    for (long j = r.lo; j <= r.hi; ++j) {
+      // Open begin: the first row starts fresh at any column.
+      const double prev = i == 0 ? 0.0 : std::min({at(i - 1, j - 1), at(i, j - 1), at(i - 1, j)});
+      cost[r.start + static_cast<size_t>(j - r.lo)] =
+          std::abs(r.v - grid[static_cast<size_t>(j)]) + prev;
+    }
+  }
+
+  // Open end: the cheapest column of the last row; then walk back along the cheapest steps.
+  size_t i = rows.size() - 1;
+  long j = rows[i].lo;
+  for (long k = rows[i].lo; k <= rows[i].hi; ++k)
+    if (at(i, k) < at(i, j)) j = k;
+  if (!std::isfinite(at(i, j))) return {};  // a GNSS gap wider than the band
+  std::vector<double> offsets;
+  for (;;) {
+    offsets.push_back(rows[i].t - (t0 + static_cast<double>(j) * step));
+    if (i == 0) break;
+    const double diagonal = at(i - 1, j - 1), up = at(i - 1, j), left = at(i, j - 1);
+    if (diagonal <= up && diagonal <= left) {
+      --i;
+      --j;
+    } else if (up <= left) {
+      --i;
+    } else {
+      --j;
+    }
+  }
+  return offsets;
+}
+
+double median(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  if (v.size() % 2 == 1) return *mid;
+  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
+}
+
+}  // namespace
+
+TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
+                                        const std::vector<SpeedSample>& gnss,
+                                        const TimeCalibrationOptions& o) {
+  TimeOffsetEstimate e;
+  if (!(o.grid_s > 0.0) || !(o.max_offset_s >= 0.0) || !(o.refine_window_s >= 0.0)) {
+    e.reason = "invalid options: need grid_s > 0, max_offset_s >= 0, refine_window_s >= 0";
+    return e;
+  }
+  if (livo.size() < 2 || gnss.empty()) {
+    e.reason = "need >= 2 LIVO and >= 1 GNSS speeds, got " + std::to_string(livo.size()) +
+               " and " + std::to_string(gnss.size());
+    return e;
+  }
+  if (!increasing(livo) || !increasing(gnss)) {
+    e.reason = increasing(livo) ? "GNSS speeds not in increasing time"
+                                : "LIVO speeds not in increasing time";
+    return e;
+  }
+  const double span = gnss.back().t_s - gnss.front().t_s;
+  if (span < o.min_span_s) {
+    e.reason = format("GNSS speeds span %.3g s, need %.3g s", span, o.min_span_s);
+    return e;
+  }
+  const auto [slow, fast] = std::minmax_element(
+      gnss.begin(), gnss.end(),
+      [](const SpeedSample& a, const SpeedSample& b) { return a.speed_mps < b.speed_mps; });
+  const double range = fast->speed_mps - slow->speed_mps;
+  if (range < o.min_speed_range_mps) {
+    e.reason = format("GNSS speed varies by %.3g m/s, need %.3g m/s (no timing in a constant speed)",
+                      range, o.min_speed_range_mps);
+    return e;
+  }
+
+  // Coarse: DTW against the LIVO speed on a fine uniform grid, over the part of the LIVO span
+  // that some GNSS sample can reach within the band (keeps the grid small for long LIVO runs).
+  const double t0 = std::max(livo.front().t_s, gnss.front().t_s - o.max_offset_s);
+  const double t1 = std::min(livo.back().t_s, gnss.back().t_s + o.max_offset_s);
+  std::vector<double> grid(t1 >= t0 ? static_cast<size_t>((t1 - t0) / o.grid_s) + 1 : 0);
+  for (size_t k = 0; k < grid.size(); ++k)
+    grid[k] = speed_at(livo, t0 + static_cast<double>(k) * o.grid_s);
+  const std::vector<double> offsets =
+      grid.empty() ? std::vector<double>{}
+                   : dtw_path_offsets(grid, t0, o.grid_s, gnss, o.max_offset_s);
+  if (offsets.empty()) {
+    e.reason = format("no DTW match with |offset| <= %.3g s (times do not overlap, or a GNSS gap "
+                      "wider than %.3g s)", o.max_offset_s, 2.0 * o.max_offset_s);
+    return e;
+  }
+  // The median ignores the stretches where the path runs along one row or column.
+  e.dtw_offset_s = median(offsets);
+
+  // Fine: scan the window at the grid step (the misfit need not be unimodal there), then a
+  // golden-section search in the bracket around the best scan point.
+  const double a = std::max(e.dtw_offset_s - o.refine_window_s, -o.max_offset_s);
+  const double b = std::min(e.dtw_offset_s + o.refine_window_s, o.max_offset_s);
+  auto mse = [&](double x) { return misfit(livo, gnss, x).mse; };
+  const int steps = std::max(1, static_cast<int>(std::ceil((b - a) / o.grid_s)));
+  const double h = (b - a) / steps;
+  double best = a, best_mse = mse(a);
+  for (int k = 1; k <= steps; ++k) {
+    const double f = mse(a + k * h);
+    if (f < best_mse) {
+      best = a + k * h;
+      best_mse = f;
+    }
+  }
+  double lo = std::max(a, best - h), hi = std::min(b, best + h);
+  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
+  double f1 = mse(x1), f2 = mse(x2);
+  while (hi - lo > 1e-7) {
+    if (f1 <= f2) {  // the minimum is in [lo, x2]
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - r * (hi - lo);
+      f1 = mse(x1);
+    } else {  // in [x1, hi]
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + r * (hi - lo);
+      f2 = mse(x2);
+    }
+  }
+  e.offset_s = mse(0.5 * (lo + hi)) <= best_mse ? 0.5 * (lo + hi) : best;
+
+  const Misfit m = misfit(livo, gnss, e.offset_s);
+  e.samples = m.samples;
+  e.rms_mps = m.samples > 0 ? std::sqrt(m.mse) : 0.0;
+  const double edge = 1e-6;
+  if (m.samples == 0) {
+    e.reason = "no GNSS speed inside the LIVO span at the refined offset";
+  } else if (e.rms_mps > o.max_rms_mps) {
+    e.reason = format("speed misfit %.3g m/s at the refined offset, above max_rms_mps %.3g",
+                      e.rms_mps, o.max_rms_mps);
+  } else if (b - a > 2 * edge && (e.offset_s - a < edge || b - e.offset_s < edge)) {
+    // Still falling at the edge: the true offset lies outside the band (or the DTW was wrong).
+    e.reason = format("misfit smallest at the edge of the searched offsets [%.3g, %.3g] s", a, b);
+  } else {
+    e.ok = true;
+  }
+  return e;
+}
+
+}  // namespace livgo::fusion

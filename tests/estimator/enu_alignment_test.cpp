@@ -1,0 +1,211 @@
+// LIVO-to-ENU alignment: the residual's analytic Jacobian against central differences, the
+// gravity tilt, and recovery of yaw, offset and lever arm from a synthetic loop with noise and
+// gross outliers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/lie.hpp"
+#include "estimator/fusion/enu_alignment.hpp"
+
+namespace livgo::fusion {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+const Eigen::Vector3d kTrueEpG(5.0, -3.0, 1.2);
+const Eigen::Vector3d kTrueLever(0.1, 0.05, 0.35);
+const Eigen::Vector3d kLeverGuess(0.1, 0.1, 0.4);
+constexpr double kTrueYaw = 0.7;
+
+Eigen::Matrix3d rot_z(double a) { return so3::exp(Eigen::Vector3d(0, 0, a)); }
+
+// Gravity in G, tilted by 1 degree about a horizontal axis.
+Eigen::Vector3d tilted_gravity() {
+  return so3::exp(Eigen::Vector3d(1.0, 2.0, 0.0).normalized() * kDeg) *
+         Eigen::Vector3d(0, 0, -9.81);
+}
+
+// A 40 x 20 m rectangle walked once in `n` samples, heading along the path, with a roll/pitch
+// wobble of `wobble_rad`. The wobble is what makes the vertical lever arm observable (it moves
+// the antenna horizontally by lever_z * tilt); the other components need the heading changes.
+std::vector<AlignmentSample> make_walk(int n, double sigma_h, double sigma_v, double wobble_rad,
+                                       unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const Eigen::Matrix3d tilt = tilt_to_enu(tilted_gravity());
+  const Eigen::Matrix3d E_R_G = rot_z(kTrueYaw) * tilt;
+  const double perimeter = 120.0;
+  std::vector<AlignmentSample> samples;
+  for (int k = 0; k < n; ++k) {
+    const double d = perimeter * k / n;
+    Eigen::Vector3d L_p;  // in the levelled frame tilt * G
+    double heading;
+    if (d < 40.0) {
+      L_p << d, 0.0, 0.0;
+      heading = 0.0;
+    } else if (d < 60.0) {
+      L_p << 40.0, d - 40.0, 0.0;
+      heading = M_PI / 2;
+    } else if (d < 100.0) {
+      L_p << 100.0 - d, 20.0, 0.0;
+      heading = M_PI;
+    } else {
+      L_p << 0.0, 120.0 - d, 0.0;
+      heading = -M_PI / 2;
+    }
+    L_p.z() = 0.3 * std::sin(2.0 * M_PI * d / perimeter);
+    const double roll = wobble_rad * std::sin(0.9 * d);
+    const double pitch = wobble_rad * std::cos(0.55 * d);
+    const Eigen::Matrix3d L_R = rot_z(heading) * so3::exp(Eigen::Vector3d(roll, pitch, 0.0));
+    AlignmentSample s;
+    s.G_R_I = tilt.transpose() * L_R;
+    s.G_p_I = tilt.transpose() * L_p;
+    s.covariance = Eigen::Vector3d(sigma_h * sigma_h, sigma_h * sigma_h, sigma_v * sigma_v)
+                       .asDiagonal();
+    s.E_p_r = E_R_G * (s.G_p_I + s.G_R_I * kTrueLever) + kTrueEpG +
+              Eigen::Vector3d(sigma_h * noise(rng), sigma_h * noise(rng), sigma_v * noise(rng));
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+void expect_pose_recovered(const AlignmentResult& r) {
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_LT(std::abs(r.yaw_rad - kTrueYaw), 0.5 * kDeg);
+  EXPECT_LT((r.E_p_G - kTrueEpG).norm(), 0.3);
+  const Eigen::Matrix3d expected = rot_z(kTrueYaw) * tilt_to_enu(tilted_gravity());
+  EXPECT_LT(so3::log(r.E_R_G.transpose() * expected).norm(), 0.5 * kDeg);
+}
+
+TEST(EnuAlignment, ResidualJacobianMatchesCentralDifferences) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto vec = [&](double s) -> Eigen::Vector3d { return Eigen::Vector3d(n(rng), n(rng), n(rng)) * s; };
+  for (int trial = 0; trial < 20; ++trial) {
+    AlignmentSample s;
+    s.G_R_I = so3::exp(vec(1.0));
+    s.G_p_I = vec(20.0);
+    s.E_p_r = vec(20.0);
+    const Eigen::Matrix3d tilt = tilt_to_enu(so3::exp(vec(0.2)) * Eigen::Vector3d(0, 0, -9.8));
+    Eigen::Matrix<double, 7, 1> x;
+    x << 3.0 * n(rng), vec(10.0), vec(0.5);
+    auto residual = [&](const Eigen::Matrix<double, 7, 1>& y,
+                        Eigen::Matrix<double, 3, 7>* J = nullptr) {
+      return alignment_residual(s, tilt, y[0], y.segment<3>(1), y.tail<3>(), J);
+    };
+    Eigen::Matrix<double, 3, 7> J;
+    residual(x, &J);
+    const double h = 1e-6;
+    for (int c = 0; c < 7; ++c) {
+      Eigen::Matrix<double, 7, 1> xp = x, xm = x;
+      xp[c] += h;
+      xm[c] -= h;
+      const Eigen::Vector3d numeric = (residual(xp) - residual(xm)) / (2.0 * h);
+      EXPECT_LT((numeric - J.col(c)).norm(), 1e-6 * std::max(1.0, J.col(c).norm()))
+          << "trial " << trial << " column " << c;
+    }
+  }
+}
+
+TEST(EnuAlignment, TiltMapsGravityOntoDown) {
+  const Eigen::Vector3d g =
+      so3::exp(Eigen::Vector3d(0.3, -1.0, 0.0).normalized() * 2.0 * kDeg) *
+      Eigen::Vector3d(0, 0, -9.81);
+  const Eigen::Matrix3d tilt = tilt_to_enu(g);
+  EXPECT_LT((tilt * g - Eigen::Vector3d(0, 0, -9.81)).norm(), 1e-12);
+  EXPECT_LT((tilt.transpose() * tilt - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_NEAR(tilt.determinant(), 1.0, 1e-12);
+  // Shortest arc: 2 degrees about a horizontal axis, no yaw of its own.
+  const Eigen::Vector3d phi = so3::log(tilt);
+  EXPECT_NEAR(phi.norm(), 2.0 * kDeg, 1e-12);
+  EXPECT_NEAR(phi.z(), 0.0, 1e-12);
+
+  EXPECT_LT((tilt_to_enu(Eigen::Vector3d(0, 0, -9.8)) - Eigen::Matrix3d::Identity()).norm(),
+            1e-15);
+  const Eigen::Vector3d up(0, 0, 9.8);
+  EXPECT_LT((tilt_to_enu(up) * up - Eigen::Vector3d(0, 0, -9.8)).norm(), 1e-12);
+}
+
+TEST(EnuAlignment, RecoversYawAndOffsetFromNoisyLoop) {
+  // With 1 m GNSS noise the lever arm stays close to its prior, and the bounds have ~2 sigma
+  // of margin: on a loop driven one way the along-track lever mimics a yaw about the centre,
+  // and the vertical lever mimics E_p_G.z. A large wobble would half-observe the vertical
+  // lever and move E_p_G.z with its noise, so it is kept small here.
+  const auto samples = make_walk(300, 1.0, 2.0, 0.02, 42);
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  expect_pose_recovered(r);
+  EXPECT_EQ(r.samples, 300 - r.outliers);
+  EXPECT_LE(r.outliers, 3);
+  EXPECT_GT(r.rms_m, 1.0);
+  EXPECT_LT(r.rms_m, 3.5);
+  // The reported uncertainty is consistent with the error.
+  EXPECT_LT(std::abs(r.yaw_rad - kTrueYaw), 4.0 * std::sqrt(r.covariance(0, 0)));
+  EXPECT_GT(r.covariance(4, 4), 0.0);
+}
+
+TEST(EnuAlignment, RecoversLeverArmWithPreciseGnss) {
+  const auto samples = make_walk(300, 0.01, 0.02, 0.15, 3);
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  expect_pose_recovered(r);
+  EXPECT_LE(r.outliers, 3);  // a good sample exceeds the 4-sigma test with p ~ 0.1%
+  EXPECT_LT((r.lever_arm - kTrueLever).norm(), 0.01) << r.lever_arm.transpose();
+  EXPECT_LT(std::abs(r.yaw_rad - kTrueYaw), 0.02 * kDeg);
+  EXPECT_LT((r.E_p_G - kTrueEpG).norm(), 0.01);
+}
+
+TEST(EnuAlignment, FixedLeverArmIsKeptWithZeroCovariance) {
+  const auto samples = make_walk(300, 0.01, 0.02, 0.15, 5);
+  AlignmentOptions options;
+  options.estimate_lever_arm = false;
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kTrueLever, options);
+  expect_pose_recovered(r);
+  EXPECT_TRUE(r.lever_arm == kTrueLever) << r.lever_arm.transpose();
+  EXPECT_TRUE(r.covariance.rightCols<3>().isZero(0.0));
+  EXPECT_TRUE(r.covariance.bottomRows<3>().isZero(0.0));
+  EXPECT_GT(r.covariance(0, 0), 0.0);
+}
+
+TEST(EnuAlignment, DropsGrossOutliers) {
+  auto samples = make_walk(300, 1.0, 2.0, 0.02, 42);
+  const Eigen::Vector3d jumps[] = {{50, 0, 0}, {0, -50, 0}, {35, 35, 0}, {0, 0, 50}, {-50, 0, 5}};
+  for (int j = 0; j < 5; ++j) samples[static_cast<size_t>(17 + 59 * j)].E_p_r += jumps[j];
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  expect_pose_recovered(r);
+  EXPECT_GE(r.outliers, 5);
+  EXPECT_LE(r.outliers, 8);
+  EXPECT_EQ(r.samples + r.outliers, 300);
+  EXPECT_LT(r.rms_m, 3.5);
+}
+
+TEST(EnuAlignment, RejectsTooFewSamples) {
+  const auto samples = make_walk(20, 1.0, 2.0, 0.02, 1);
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("20"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("50"), std::string::npos) << r.reason;
+}
+
+TEST(EnuAlignment, RejectsShortStraightPath) {
+  // 100 samples along 8 m of the first side: plenty of samples, too little extent for yaw.
+  auto samples = make_walk(1500, 1.0, 2.0, 0.02, 1);
+  samples.resize(100);
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("min_path_m"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("15.00"), std::string::npos) << r.reason;
+}
+
+TEST(EnuAlignment, OptionsBindYaml) {
+  const Config config = Config::from_string(
+      "gnss_alignment:\n  min_samples: 10\n  estimate_lever_arm: false\n  outlier_sigmas: 5\n",
+      "test.yaml");
+  const auto o = config.get<AlignmentOptions>("gnss_alignment");
+  EXPECT_EQ(o.min_samples, 10);
+  EXPECT_FALSE(o.estimate_lever_arm);
+  EXPECT_EQ(o.outlier_sigmas, 5.0);
+  EXPECT_EQ(o.min_path_m, AlignmentOptions{}.min_path_m);
+}
+
+}  // namespace
+}  // namespace livgo::fusion

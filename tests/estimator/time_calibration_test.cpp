@@ -1,0 +1,132 @@
+// GNSS-to-LIVO time offset from speed sequences (estimate_time_offset): a synthetic speed
+// profile sampled by LIVO at 10 Hz and by GNSS shifted in time, with small speed noise; and
+// the inputs that must be refused (constant speed, short span, truth outside the band,
+// unordered samples).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/config.hpp"
+#include "estimator/fusion/time_calibration.hpp"
+
+namespace livgo::fusion {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double true_speed(double t) {
+  return 1.5 + 0.5 * std::sin(2 * kPi * t / 7.0) + 0.3 * std::sin(2 * kPi * t / 2.3);
+}
+
+// Samples tagged t0 + k/rate on the sequence's own clock over `duration`; the speed is the
+// truth at LIVO time tag - offset (offset = t_gnss - t_livo; zero for the LIVO sequence).
+std::vector<SpeedSample> sample(double rate_hz, double t0, double duration, double offset,
+                                double noise, std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<SpeedSample> out;
+  for (int k = 0; t0 + k / rate_hz < duration; ++k) {
+    const double t = t0 + k / rate_hz;
+    out.push_back({t, true_speed(t - offset) + noise * n(rng)});
+  }
+  return out;
+}
+
+struct Case {
+  double offset_s;
+  double gnss_rate_hz;
+  double gnss_phase_s;
+};
+
+class RecoversOffset : public ::testing::TestWithParam<Case> {};
+
+TEST_P(RecoversOffset, WithinFiveMilliseconds) {
+  const Case c = GetParam();
+  std::mt19937 rng(7);
+  const auto livo = sample(10.0, 0.0, 60.0, 0.0, 0.0, rng);
+  const auto gnss = sample(c.gnss_rate_hz, c.gnss_phase_s, 60.0, c.offset_s, 0.02, rng);
+  const TimeOffsetEstimate e = estimate_time_offset(livo, gnss, TimeCalibrationOptions{});
+  ASSERT_TRUE(e.ok) << e.reason;
+  EXPECT_NEAR(e.offset_s, c.offset_s, 0.005);
+  EXPECT_NEAR(e.dtw_offset_s, c.offset_s, 0.05);  // inside the refinement window
+  EXPECT_LT(e.rms_mps, 0.03);                      // about the 0.02 m/s noise
+  EXPECT_GT(e.samples, static_cast<int>(0.9 * static_cast<double>(gnss.size())));
+}
+
+INSTANTIATE_TEST_SUITE_P(TimeCalibration, RecoversOffset,
+                         ::testing::Values(Case{0.12, 10.0, 0.0}, Case{-0.3, 10.0, 0.0},
+                                           Case{0.12, 5.0, 0.037}, Case{-0.3, 5.0, 0.137},
+                                           // GNSS only over the last 40 s of the LIVO run
+                                           Case{-0.3, 10.0, 20.043}));
+
+TEST(TimeCalibration, ConstantSpeedIsRefused) {
+  std::vector<SpeedSample> livo, gnss;
+  for (int k = 0; k < 600; ++k) {
+    livo.push_back({0.1 * k, 2.0});
+    gnss.push_back({0.1 * k + 0.05, 2.0});
+  }
+  const TimeOffsetEstimate e = estimate_time_offset(livo, gnss, TimeCalibrationOptions{});
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.reason.find("speed"), std::string::npos) << e.reason;
+}
+
+TEST(TimeCalibration, ShortSpanIsRefused) {
+  std::mt19937 rng(1);
+  const auto livo = sample(10.0, 0.0, 60.0, 0.0, 0.0, rng);
+  const auto gnss = sample(10.0, 10.0, 14.0, 0.12, 0.02, rng);  // 4 s
+  const TimeOffsetEstimate e = estimate_time_offset(livo, gnss, TimeCalibrationOptions{});
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.reason.find("span"), std::string::npos) << e.reason;
+}
+
+TEST(TimeCalibration, OffsetOutsideTheBandIsRefused) {
+  std::mt19937 rng(3);
+  const auto livo = sample(10.0, 0.0, 60.0, 0.0, 0.0, rng);
+  const auto gnss = sample(10.0, 0.0, 60.0, 0.5, 0.02, rng);
+  TimeCalibrationOptions options;
+  options.max_offset_s = 0.05;
+  const TimeOffsetEstimate e = estimate_time_offset(livo, gnss, options);
+  EXPECT_FALSE(e.ok) << "offset " << e.offset_s << " rms " << e.rms_mps;
+  EXPECT_FALSE(e.reason.empty());
+  EXPECT_LE(std::abs(e.offset_s), 0.05 + 1e-9);
+}
+
+TEST(TimeCalibration, UnorderedOrEmptyInputIsRefused) {
+  std::mt19937 rng(5);
+  const auto livo = sample(10.0, 0.0, 60.0, 0.0, 0.0, rng);
+  auto gnss = sample(10.0, 0.0, 60.0, 0.12, 0.02, rng);
+  const TimeCalibrationOptions options;
+
+  auto repeated = gnss;
+  repeated[100].t_s = repeated[99].t_s;
+  EXPECT_FALSE(estimate_time_offset(livo, repeated, options).ok);
+  auto swapped = livo;
+  std::swap(swapped[10], swapped[11]);
+  EXPECT_FALSE(estimate_time_offset(swapped, gnss, options).ok);
+  EXPECT_FALSE(estimate_time_offset({}, gnss, options).ok);
+  EXPECT_FALSE(estimate_time_offset(livo, {}, options).ok);
+}
+
+TEST(TimeCalibration, NoOverlapIsRefused) {
+  std::mt19937 rng(9);
+  const auto livo = sample(10.0, 0.0, 30.0, 0.0, 0.0, rng);
+  const auto gnss = sample(10.0, 40.0, 70.0, 0.0, 0.02, rng);
+  const TimeOffsetEstimate e = estimate_time_offset(livo, gnss, TimeCalibrationOptions{});
+  EXPECT_FALSE(e.ok);
+  EXPECT_FALSE(e.reason.empty());
+}
+
+TEST(TimeCalibration, OptionsBindFromYaml) {
+  const Config config = Config::from_string(
+      "gnss_time_calibration:\n  max_offset_s: 0.3\n  grid_s: 0.01\n", "test.yaml");
+  const auto options = config.get<TimeCalibrationOptions>("gnss_time_calibration");
+  EXPECT_DOUBLE_EQ(options.max_offset_s, 0.3);
+  EXPECT_DOUBLE_EQ(options.grid_s, 0.01);
+  EXPECT_DOUBLE_EQ(options.min_span_s, TimeCalibrationOptions{}.min_span_s);
+  EXPECT_THROW(Config::from_string("gnss_time_calibration:\n  max_ofset_s: 0.3\n", "test.yaml")
+                   .get<TimeCalibrationOptions>("gnss_time_calibration"),
+               Error);
+}
+
+}  // namespace
+}  // namespace livgo::fusion
