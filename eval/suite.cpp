@@ -334,11 +334,12 @@ const std::vector<SuiteConfiguration>& suite_configurations() {
       {"rtklib_spp",
        "GNSS only: RTKLIB rnx2rtkp single-point positioning (antenna positions)",
        run_rtklib_spp},
-      // Planned rows: each later issue provides the function.
       {"lio", "LiDAR-inertial odometry, no GNSS (livgo map, gnss.enable=false)", run_lio},
-      {"lio_gnss_norej", "LIO + tightly coupled GNSS, no outlier rejection", nullptr},
-      {"lio_gnss_full", "FAST-LIVGO: LIO + GNSS with dual-mode rejection", nullptr},
-      {"gnss_filter", "livgo's GNSS-only filter", nullptr},
+      {"lio_gnss_norej", "LIO + tightly coupled GNSS, no outlier rejection (gnss.rejection=none)",
+       [](const RunContext& c) { return run_lio_gnss(c, fusion::Rejection::none); }},
+      {"lio_gnss_full", "FAST-LIVGO: LIO + GNSS with dual-mode rejection (gnss.rejection=dual)",
+       [](const RunContext& c) { return run_lio_gnss(c, fusion::Rejection::dual); }},
+      {"gnss_filter", "livgo's GNSS-only filter (livgo gnss solve --mode filter)", run_gnss_filter},
   };
   return registry;
 }

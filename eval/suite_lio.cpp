@@ -2,7 +2,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "core/rtklib/rtklib_adapter.hpp"
 #include "eval/suite_runs.hpp"
+#include "estimator/gnss/gnss_solver.hpp"
 #include "pipeline/map_pipeline.hpp"
 
 namespace livgo::eval {
@@ -106,6 +110,98 @@ RunOutput run_lio(const RunContext& ctx) {
   out.figures.emplace_back("frame_p95_ms", summary.frame_timing.p95_ms);
   out.figures.emplace_back("path_length_m", summary.path_length_m);
   out.figures.emplace_back("map_points", static_cast<double>(summary.map_points));
+  return out;
+}
+
+namespace {
+
+// gnss.csv of livgo map: the Mode A/B timeline in scenario seconds.
+std::vector<ModeInterval> read_gnss_modes(const fs::path& path, double start_gpst_s) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "cannot read");
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<ModeInterval> modes;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::string t, t_livo, mode;
+    if (!std::getline(s, t, ',') || !std::getline(s, t_livo, ',') || !std::getline(s, mode, ',')) {
+      throw InputError(path.string(), "short row: " + line);
+    }
+    const double t_s = std::stod(t) - start_gpst_s;
+    if (!modes.empty() && modes.back().mode == mode) {
+      modes.back().end_s = t_s;
+    } else {
+      modes.push_back({t_s, t_s, mode});
+    }
+  }
+  return modes;
+}
+
+}  // namespace
+
+RunOutput run_lio_gnss(const RunContext& ctx, fusion::Rejection rejection) {
+  const fs::path log(ctx.log_dir);
+  const fs::path work(ctx.work_dir);
+  pipeline::MapOptions options = pipeline::load_map_options((log / "livgo.yaml").string());
+  options.estimator.gnss.enable = true;
+  options.estimator.gnss.rejection = rejection;
+  options.estimator.visual.enable = false;
+
+  pipeline::MapRequest request;
+  request.bag_path = (log / "log.bag").string();
+  request.output_dir = (work / "map").string();
+  Progress progress;
+  static const CancelToken never;
+  const pipeline::MapSummary summary =
+      pipeline::run_map(request, options, progress, ctx.cancel ? *ctx.cancel : never);
+  if (!summary.georeferenced) throw Error("livgo map did not georeference: " + summary.gnss_status);
+
+  const LogTruth truth = read_log_truth(log.string());
+  RunOutput out;
+  out.estimate = read_tum((work / "map" / "trajectory_enu.tum").string());
+  out.modes = read_gnss_modes(work / "map" / "gnss.csv", truth.start_gpst_s);
+  out.notes.push_back(std::string("LIO + GNSS, rejection ") + fusion::to_string(rejection) +
+                      "; GPS time from the run's own DTW offset");
+  const auto georef = nlohmann::json::parse(std::ifstream(work / "map" / "georef.json"));
+  const double offset = georef["time_offset_s"].get<double>();
+  Eigen::Vector3d lever;
+  for (int i = 0; i < 3; ++i) lever[i] = georef["lever_arm_m"][static_cast<size_t>(i)].get<double>();
+  out.figures.emplace_back("time_offset_s", offset);
+  out.figures.emplace_back("time_offset_error_ms", (offset - truth.gnss_time_offset_s) * 1e3);
+  out.figures.emplace_back("lever_arm_error_m", (lever - truth.lever_arm).norm());
+  out.figures.emplace_back("gnss_epochs_fused", static_cast<double>(summary.gnss_epochs_fused));
+  out.figures.emplace_back("mode_switches", static_cast<double>(summary.mode_switches));
+  out.figures.emplace_back("frame_median_ms", summary.frame_timing.median_ms);
+  out.figures.emplace_back("frame_p95_ms", summary.frame_timing.p95_ms);
+  out.figures.emplace_back("wall_s", summary.wall_seconds);
+  return out;
+}
+
+RunOutput run_gnss_filter(const RunContext& ctx) {
+  const fs::path log(ctx.log_dir);
+  const rtk::Navigation nav = rtk::read_rinex_nav({(log / "gnss.nav").string()});
+  const rtk::ObservationFile obs = rtk::read_rinex_obs((log / "gnss.obs").string(), &nav);
+  gnss::GnssSolverOptions options;
+  options.mode = gnss::SolveMode::filter;
+  const gnss::GnssSolveResult result = gnss::solve_gnss(obs, nav, options, nullptr, ctx.cancel);
+  const Trajectory gt = read_tum((log / "groundtruth.tum").string());
+  if (!gt.enu_origin) throw InputError((log / "groundtruth.tum").string(), "no ENU origin line");
+  const geo::EnuFrame frame(*gt.enu_origin);
+  RunOutput out;
+  out.estimate.enu_origin = gt.enu_origin;
+  for (const auto& s : result.solutions) {
+    if (!s.valid) continue;
+    StampedPose p;
+    p.time = s.t;
+    p.position = frame.from_ecef(s.position_ecef);
+    p.orientation = Eigen::Quaterniond::Identity();
+    out.estimate.poses.push_back(p);
+  }
+  out.point = EstimatePoint::antenna;
+  out.position_only = true;
+  out.epochs_expected = result.solutions.size();
+  out.notes.push_back("livgo gnss solve --mode filter (defaults: 15 deg / 35 dB-Hz masks)");
   return out;
 }
 

@@ -76,6 +76,10 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("bootstrap_window_s", bootstrap_window_s, "bootstrap: GNSS history kept, s");
   s.field("clock_reseed_m", clock_reseed_m, "common pseudorange innovation that re-seeds a clock");
   s.field("clock_reseed_sigma_m", clock_reseed_sigma_m, "clock sigma after a re-seed");
+  s.field("refine_alignment", refine_alignment,
+          "re-solve E_T_G and the lever arm over the run as it goes on");
+  s.field("refine_every_s", refine_every_s, "seconds between refinements");
+  s.field("refine_sample_s", refine_sample_s, "one refinement sample per this many seconds");
   s.section("spp", spp);
   s.section("bootstrap_filter", bootstrap_filter);
   s.section("time_calibration", time_calibration);
@@ -247,9 +251,13 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   georeference_ = g;
   G_to_ecef_ = gnss::local_to_ecef(alignment.E_R_G, alignment.E_p_G, *enu_);
   bootstrap_status_.clear();
+  // The bootstrap's samples start the refinement's set.
+  for (const auto& a : samples) refine_samples_.push_back(a);
+  last_refine_ = now_gnss;
+  last_refine_sample_ = now_gnss;
   bootstrap_.clear();
   livo_.clear();
-  bootstrap_filter_.reset();
+  if (!options_.refine_alignment) bootstrap_filter_.reset();
   return true;
 }
 
@@ -265,6 +273,34 @@ Eigen::Matrix3d GnssFusion::to_enu_rotation(const Eigen::Matrix3d& G_R) const {
 }
 
 // ---- updates --------------------------------------------------------------------------------
+
+bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
+  if (!options_.refine_alignment || !bootstrap_filter_) return false;
+  const gnss::FilterEpoch f = bootstrap_filter_->process(epoch);
+  if (f.valid() && f.spp.valid() &&
+      (!last_refine_sample_ ||
+       diff_seconds(epoch.t, *last_refine_sample_) >= options_.refine_sample_s)) {
+    const Eigen::Matrix3d& R = enu_->rotation_from_ecef();
+    AlignmentSample a;
+    a.G_R_I = prior.R;
+    a.G_p_I = prior.p;
+    a.E_p_r = enu_->from_ecef(f.position_ecef);
+    a.covariance = R * f.position_covariance * R.transpose();
+    refine_samples_.push_back(a);
+    last_refine_sample_ = epoch.t;
+  }
+  if (last_refine_ && diff_seconds(epoch.t, *last_refine_) < options_.refine_every_s) return false;
+  last_refine_ = epoch.t;
+  const AlignmentResult alignment =
+      align_to_enu(refine_samples_, prior.gravity, lever_arm_guess_, options_.alignment);
+  if (!alignment.ok) return false;
+  georeference_->alignment = alignment;
+  G_to_ecef_ = gnss::local_to_ecef(alignment.E_R_G, alignment.E_p_G, *enu_);
+  ++refinements_;
+  // The TDCP anchor was placed with the old map: restart it.
+  last_update_.reset();
+  return true;
+}
 
 void GnssFusion::initialize_clocks(const gnss::SppSolution& spp, esikf::State& x,
                                    esikf::Covariance& P) const {
@@ -291,8 +327,9 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   report.t_gnss = epoch.t;
   report.t_livo = x.t;
   report.lambda_min = lambda_min;
-  const Georeference& g = *georeference_;
   const rtk::Navigation& nav = navigation();
+  report.alignment_refined = refine(epoch, x);
+  const Georeference& g = *georeference_;
   const AntennaGeometry geometry{G_to_ecef_, g.alignment.lever_arm, gyro};
   const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
 

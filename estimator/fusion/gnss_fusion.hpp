@@ -8,7 +8,8 @@
 //   LIVO frame is recorded; once the platform has moved enough, DTW on the speed sequences
 //   gives the GNSS-to-LIVO time offset, then least squares gives E_R_G, E_p_G and the lever
 //   arm (time_calibration.hpp, enu_alignment.hpp). Failed attempts keep their reason.
-// After: each epoch (at its LIVO time, offset removed) is screened by SPP + RAIM, and its
+// After: the alignment is refined as the run goes on (see refine_alignment), and each epoch
+//   (at its LIVO time, offset removed) is screened by SPP + RAIM, and its
 //   pseudorange, Doppler and TDCP rows go through the dual-mode rejection (Mode A: chi-square
 //   against the LIVO prior when the smoothed lambda_min is at or above the threshold; Mode B:
 //   all RAIM passed) into the iterated update.
@@ -66,6 +67,13 @@ struct GnssFusionOptions {
   // A common pseudorange innovation above this is a receiver clock jump: clocks re-seeded, m.
   double clock_reseed_m = 50.0;
   double clock_reseed_sigma_m = 10.0;
+  // After the georeference the GNSS-only filter keeps running, and E_T_G and the lever arm
+  // are re-solved every refine_every_s over the whole run so far (one sample per
+  // refine_sample_s): the first alignment rests on the first seconds' GNSS errors and a short
+  // path (yaw), and the LiDAR map, built in G, holds the state where that alignment put it.
+  bool refine_alignment = true;
+  double refine_every_s = 10.0;
+  double refine_sample_s = 1.0;
 
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
   gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
@@ -98,6 +106,7 @@ struct GnssEpochReport {
   std::string note;
   std::array<gnss::MeasurementCounts, 3> counts;  // by gnss::MeasurementType
   int satellites = 0;
+  bool alignment_refined = false;  // E_T_G re-solved at this epoch
   Eigen::Vector3d antenna_enu = Eigen::Vector3d::Zero();  // posterior
 };
 
@@ -152,6 +161,7 @@ class GnssFusion {
   // Counts of what the bootstrap and the updates did.
   int bootstrap_epochs() const { return bootstrap_epochs_; }
   int init_attempts() const { return init_attempts_; }
+  int refinements() const { return refinements_; }
 
  private:
   struct BootstrapEpoch {
@@ -168,6 +178,8 @@ class GnssFusion {
 
   const rtk::Navigation& navigation();
   bool try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss);
+  // Feeds the GNSS-only filter and re-solves the alignment when due (after the georeference).
+  bool refine(const GnssEpoch& epoch, const esikf::State& prior);
   std::optional<LivoSample> livo_at(Time t) const;
   void initialize_clocks(const gnss::SppSolution& spp, esikf::State& x, esikf::Covariance& P) const;
 
@@ -193,6 +205,9 @@ class GnssFusion {
   int bootstrap_epochs_ = 0;
   int init_attempts_ = 0;
   std::optional<Georeference> georeference_;
+  std::vector<AlignmentSample> refine_samples_;
+  std::optional<Time> last_refine_sample_, last_refine_;
+  int refinements_ = 0;
   gnss::LocalToEcef G_to_ecef_;
 
   // Updates.

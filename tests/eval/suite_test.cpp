@@ -103,7 +103,9 @@ TEST_F(SuiteRun, WritesTablesWithTheSppRow) {
   EXPECT_NE(md.find("- duration: 20.0 s"), std::string::npos) << md;
   EXPECT_NE(md.find("- machine: "), std::string::npos) << md;
   EXPECT_NE(md.find("| lio | n/a / "), std::string::npos) << md;  // G is not georeferenced
-  EXPECT_NE(md.find("| lio_gnss_full | pending |"), std::string::npos) << md;
+  // Every row of the registry runs now (none pending); the GNSS-only filter always solves.
+  EXPECT_EQ(md.find("pending"), std::string::npos) << md;
+  EXPECT_NE(md.find("| lio_gnss_full |"), std::string::npos) << md;
   EXPECT_NE(md.find("Coverage (epochs with a solution"), std::string::npos) << md;
 
   const auto js = nlohmann::json::parse(slurp(*dir_ / "table.json"));
@@ -123,6 +125,11 @@ TEST_F(SuiteRun, WritesTablesWithTheSppRow) {
     }
   }
   EXPECT_TRUE(found);
+  bool filter_ok = false;
+  for (const auto& run : js["runs"]) {
+    if (run["configuration"] == "gnss_filter") filter_ok = run["status"] == "ok";
+  }
+  EXPECT_TRUE(filter_ok);
 }
 
 TEST_F(SuiteRun, LioRowRunsAndFindsTheOpenFieldDegenerate) {
