@@ -57,7 +57,9 @@ class FrameTable {
     out_ << "t_gpst_s,status,points_raw,points_used,points_matched,iterations,"
             "lambda_min_position,lambda_min_rotation,smoothed_position,degenerate,"
             "lambda_max_position,"
-            "preprocess_ms,propagate_ms,undistort_ms,update_ms,map_ms,total_ms,reason\n";
+            "preprocess_ms,propagate_ms,undistort_ms,update_ms,map_ms,total_ms,reason,"
+            "gyro_bias_x,gyro_bias_y,gyro_bias_z,accel_bias_x,accel_bias_y,accel_bias_z,"
+            "speed_mps\n";
     out_.setf(std::ios::fixed);
   }
   void add(const FrameResult& r) {
@@ -70,7 +72,12 @@ class FrameTable {
          << r.degeneracy.lambda_max_position << ','
          << r.timings.preprocess_ms << ',' << r.timings.propagate_ms << ','
          << r.timings.undistort_ms << ',' << r.timings.update_ms << ',' << r.timings.map_ms
-         << ',' << r.timings.total_ms << ",\"" << r.reason << "\"\n";
+         << ',' << r.timings.total_ms << ",\"" << r.reason << "\"";
+    out_.precision(6);
+    const auto& x = r.state;
+    out_ << ',' << x.gyro_bias.x() << ',' << x.gyro_bias.y() << ',' << x.gyro_bias.z() << ','
+         << x.accel_bias.x() << ',' << x.accel_bias.y() << ',' << x.accel_bias.z() << ','
+         << x.v.norm() << "\n";
   }
   void close(const std::string& path) {
     out_.close();
@@ -97,7 +104,7 @@ class GnssTable {
     if (!out_) throw Error(path + ": cannot write");
     out_ << "t_gpst_s,t_livo_s,mode,forced_b,lambda_min,applied,satellites,"
             "pr_used,pr_raim,pr_gate,pr_masked,pr_unavailable,dop_used,dop_raim,dop_gate,"
-            "tdcp_used,tdcp_gate,tdcp_slip,east_m,north_m,up_m,note\n";
+            "tdcp_used,tdcp_gate,tdcp_slip,east_m,north_m,up_m,refine_ms,update_ms,note\n";
     out_.setf(std::ios::fixed);
   }
   void add(const fusion::GnssEpochReport& r) {
@@ -117,8 +124,8 @@ class GnssTable {
          << dop.used << ',' << dop.raim << ',' << dop.gate << ',' << td.used << ',' << td.gate
          << ',' << td.slip << ',';
     out_.precision(3);
-    out_ << r.antenna_enu.x() << ',' << r.antenna_enu.y() << ',' << r.antenna_enu.z() << ",\""
-         << r.note << "\"\n";
+    out_ << r.antenna_enu.x() << ',' << r.antenna_enu.y() << ',' << r.antenna_enu.z() << ','
+         << r.refine_ms << ',' << r.update_ms << ",\"" << r.note << "\"\n";
   }
   void close(const std::string& path) {
     out_.close();
@@ -212,6 +219,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   fusion::FusionMode last_mode = fusion::FusionMode::none;
   const bool rinex_gnss = !request.obs_paths.empty();
   size_t gnss_epochs_read = 0;
+  std::vector<double> gnss_ms, gnss_update_ms;
   MapAccumulator map(options.output.voxel_m, static_cast<size_t>(std::max(0LL, options.output.max_points)));
   FrameTable frames(folder.file("frames.csv"));
   eval::Trajectory trajectory;
@@ -255,6 +263,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     fusion::GnssEpochReport g;
     while (estimator.pop_gnss_report(g)) {
       gnss_table->add(g);
+      gnss_ms.push_back(g.refine_ms + g.update_ms);
+      gnss_update_ms.push_back(g.update_ms);
       ++summary.gnss_epochs_fused;
       for (size_t k = 0; k < gnss_counts.size(); ++k) gnss_counts[k].add(g.counts[k]);
       if (g.mode != last_mode) {
@@ -437,6 +447,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     }
     js["mode_timeline"] = mode_timeline;
     js["mode_switches"] = summary.mode_switches;
+    js["epoch_timing"] = timing_json(summarize(gnss_ms));
+    js["update_timing"] = timing_json(summarize(gnss_update_ms));
     if (georeferenced) js["georeference"] = georef_json(*fusion->georeference());
     stats["gnss"] = js;
   }

@@ -88,6 +88,46 @@ time_process map_campus_60s "$livgo" --log-level warn map --config "$lio_dir/liv
 lio_frames lio_frame_campus_24k "$out/map_campus_60s"
 rm -rf "$out/map_campus_60s"
 
+# LIO + GNSS per frame and per GNSS epoch (the paper's Table II): the same log with the fusion
+# on. GNSS epochs (10 Hz) come once per LiDAR frame; the GNSS figures are per epoch after the
+# georeference, from gnss.csv (refine: the GNSS-only filter that refines E_T_G; update: the
+# screening SPP, rows, gate and iterated update).
+echo "== livgo map (LIO + GNSS) on it"
+time_process map_gnss_campus_60s "$livgo" --log-level warn map --config "$lio_dir/livgo.yaml" \
+  --set gnss.enable=true --bag "$lio_dir/log.bag" --force -o "$out/map_gnss_campus_60s"
+/usr/bin/python3 - "$out/map_gnss_campus_60s" "$out" "$machine" <<'PY'
+import csv, json, statistics, sys
+folder, out, machine = sys.argv[1:4]
+frames = [r for r in csv.DictReader(open(f"{folder}/frames.csv")) if r["status"] == "ok"]
+epochs = list(csv.DictReader(open(f"{folder}/gnss.csv")))
+med = lambda rows, k: round(statistics.median(float(r[k]) for r in rows), 3)
+p95 = lambda v: round(sorted(v)[int(0.95 * (len(v) - 1))], 3)
+gnss = [float(r["refine_ms"]) + float(r["update_ms"]) for r in epochs]
+total = sorted(float(r["total_ms"]) for r in frames)
+data = {"name": "lio_gnss_frame_campus_24k", "frames": len(frames), "gnss_epochs": len(epochs),
+        "preprocess_ms": med(frames, "preprocess_ms"), "propagate_ms": med(frames, "propagate_ms"),
+        "undistort_ms": med(frames, "undistort_ms"), "lidar_update_ms": med(frames, "update_ms"),
+        "map_ms": med(frames, "map_ms"), "lidar_frame_median_ms": med(frames, "total_ms"),
+        "gnss_refine_ms": med(epochs, "refine_ms"), "gnss_update_ms": med(epochs, "update_ms"),
+        "gnss_epoch_median_ms": round(statistics.median(gnss), 3), "gnss_epoch_p95_ms": p95(gnss),
+        "frame_plus_epoch_median_ms": round(statistics.median(total) + statistics.median(gnss), 3),
+        "machine": machine}
+json.dump(data, open(f"{out}/lio_gnss_frame_campus_24k.json", "w"))
+print(json.dumps(data))
+PY
+rm -rf "$out/map_gnss_campus_60s"
+
+# The fusion's wall time on a 300 s urban drive (asked: under 150 s on 2 cores).
+urban_dir="$build/bench-data/urban_300s"
+if [ ! -f "$urban_dir/log.bag" ]; then
+  echo "== making the urban log: livgo simulate --scenario urban --duration 300"
+  "$livgo" --log-level warn simulate --scenario urban --duration 300 --force -o "$urban_dir"
+fi
+echo "== livgo map (LIO + GNSS) on a 300 s urban drive"
+time_process map_gnss_urban_300s "$livgo" --log-level warn map --config "$urban_dir/livgo.yaml" \
+  --set gnss.enable=true --bag "$urban_dir/log.bag" --force -o "$out/map_gnss_urban_300s"
+rm -rf "$out/map_gnss_urban_300s"
+
 # Peak memory of a 10-minute LIO run (opt-in: the 600 s log takes ~10 min to simulate).
 if [ "${LIVGO_BENCH_LONG:-0}" = 1 ]; then
   long_dir="$build/bench-data/campus_600s"

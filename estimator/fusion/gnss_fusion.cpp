@@ -1,6 +1,8 @@
 #include "estimator/fusion/gnss_fusion.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -21,6 +23,11 @@ namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 size_t type_index(MeasurementType type) { return static_cast<size_t>(type); }
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -76,6 +83,8 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("bootstrap_window_s", bootstrap_window_s, "bootstrap: GNSS history kept, s");
   s.field("clock_reseed_m", clock_reseed_m, "common pseudorange innovation that re-seeds a clock");
   s.field("clock_reseed_sigma_m", clock_reseed_sigma_m, "clock sigma after a re-seed");
+  s.field("follow_gravity", follow_gravity,
+          "E_R_G's tilt follows the filter's gravity instead of the alignment's");
   s.field("refine_alignment", refine_alignment,
           "re-solve E_T_G and the lever arm over the run as it goes on");
   s.field("refine_every_s", refine_every_s, "seconds between refinements");
@@ -328,8 +337,19 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   report.t_livo = x.t;
   report.lambda_min = lambda_min;
   const rtk::Navigation& nav = navigation();
+  auto t0 = Clock::now();
   report.alignment_refined = refine(epoch, x);
+  report.refine_ms = ms_since(t0);
+  t0 = Clock::now();
   const Georeference& g = *georeference_;
+  // Optionally E_R_G is a yaw about the filter's *current* gravity instead of the tilt of the
+  // alignment (see GnssFusionOptions::follow_gravity).
+  if (options_.follow_gravity) {
+    G_to_ecef_ = gnss::local_to_ecef(
+        Eigen::AngleAxisd(g.alignment.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+            tilt_to_enu(x.gravity),
+        g.alignment.E_p_G, *enu_);
+  }
   const AntennaGeometry geometry{G_to_ecef_, g.alignment.lever_arm, gyro};
   const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
 
@@ -551,6 +571,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   report.antenna_enu = G_to_ecef_.rotation.transpose() *
                            (anchor_.antenna_ecef - G_to_ecef_.translation);
   report.antenna_enu = to_enu(report.antenna_enu);
+  report.update_ms = ms_since(t0);
   return report;
 }
 
