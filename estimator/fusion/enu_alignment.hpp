@@ -28,7 +28,10 @@ struct AlignmentOptions {
   int min_samples = 50;
   double min_path_m = 15.0;        // horizontal extent of the LIVO path: yaw needs motion
   double lever_arm_sigma_m = 0.5;  // prior around the rig's guess
-  bool estimate_lever_arm = true;  // false: the guess is used as is
+  // false: the rig's guess is used as is. Off by default: on the simulator's logs (guesses
+  // 5-7 cm off) the estimate from SPP-grade GNSS positions came out 0.3-0.5 m off, the
+  // along-track and vertical components being nearly indistinguishable from yaw and height.
+  bool estimate_lever_arm = false;
   int max_iterations = 20;
   // Samples whose residual exceeds this many sigmas after a first fit are dropped, once.
   double outlier_sigmas = 4.0;

@@ -78,6 +78,13 @@ void expect_pose_recovered(const AlignmentResult& r) {
   EXPECT_LT(so3::log(r.E_R_G.transpose() * expected).norm(), 0.5 * kDeg);
 }
 
+// The lever arm is off by default (the rig's guess); these tests exercise its estimation.
+AlignmentOptions estimating() {
+  AlignmentOptions o;
+  o.estimate_lever_arm = true;
+  return o;
+}
+
 TEST(EnuAlignment, ResidualJacobianMatchesCentralDifferences) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -133,7 +140,7 @@ TEST(EnuAlignment, RecoversYawAndOffsetFromNoisyLoop) {
   // and the vertical lever mimics E_p_G.z. A large wobble would half-observe the vertical
   // lever and move E_p_G.z with its noise, so it is kept small here.
   const auto samples = make_walk(300, 1.0, 2.0, 0.02, 42);
-  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, estimating());
   expect_pose_recovered(r);
   EXPECT_EQ(r.samples, 300 - r.outliers);
   EXPECT_LE(r.outliers, 3);
@@ -146,7 +153,7 @@ TEST(EnuAlignment, RecoversYawAndOffsetFromNoisyLoop) {
 
 TEST(EnuAlignment, RecoversLeverArmWithPreciseGnss) {
   const auto samples = make_walk(300, 0.01, 0.02, 0.15, 3);
-  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, estimating());
   expect_pose_recovered(r);
   EXPECT_LE(r.outliers, 3);  // a good sample exceeds the 4-sigma test with p ~ 0.1%
   EXPECT_LT((r.lever_arm - kTrueLever).norm(), 0.01) << r.lever_arm.transpose();
@@ -170,7 +177,7 @@ TEST(EnuAlignment, DropsGrossOutliers) {
   auto samples = make_walk(300, 1.0, 2.0, 0.02, 42);
   const Eigen::Vector3d jumps[] = {{50, 0, 0}, {0, -50, 0}, {35, 35, 0}, {0, 0, 50}, {-50, 0, 5}};
   for (int j = 0; j < 5; ++j) samples[static_cast<size_t>(17 + 59 * j)].E_p_r += jumps[j];
-  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, estimating());
   expect_pose_recovered(r);
   EXPECT_GE(r.outliers, 5);
   EXPECT_LE(r.outliers, 8);
@@ -180,7 +187,7 @@ TEST(EnuAlignment, DropsGrossOutliers) {
 
 TEST(EnuAlignment, RejectsTooFewSamples) {
   const auto samples = make_walk(20, 1.0, 2.0, 0.02, 1);
-  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, estimating());
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.reason.find("20"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("50"), std::string::npos) << r.reason;
@@ -190,7 +197,7 @@ TEST(EnuAlignment, RejectsShortStraightPath) {
   // 100 samples along 8 m of the first side: plenty of samples, too little extent for yaw.
   auto samples = make_walk(1500, 1.0, 2.0, 0.02, 1);
   samples.resize(100);
-  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, {});
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, estimating());
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.reason.find("min_path_m"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("15.00"), std::string::npos) << r.reason;
@@ -198,11 +205,11 @@ TEST(EnuAlignment, RejectsShortStraightPath) {
 
 TEST(EnuAlignment, OptionsBindYaml) {
   const Config config = Config::from_string(
-      "gnss_alignment:\n  min_samples: 10\n  estimate_lever_arm: false\n  outlier_sigmas: 5\n",
+      "gnss_alignment:\n  min_samples: 10\n  estimate_lever_arm: true\n  outlier_sigmas: 5\n",
       "test.yaml");
   const auto o = config.get<AlignmentOptions>("gnss_alignment");
   EXPECT_EQ(o.min_samples, 10);
-  EXPECT_FALSE(o.estimate_lever_arm);
+  EXPECT_TRUE(o.estimate_lever_arm);
   EXPECT_EQ(o.outlier_sigmas, 5.0);
   EXPECT_EQ(o.min_path_m, AlignmentOptions{}.min_path_m);
 }
