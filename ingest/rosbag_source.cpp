@@ -80,6 +80,7 @@ struct RosbagSource::Impl {
   AccelUnit unit = AccelUnit::mps2;
   std::size_t corrupt_messages = 0;
   SourceSummary summary;
+  std::map<std::string, std::string> type_of;  // every topic of the bag
 
   void check_topics(std::vector<std::string>& readable);
   void detect_unit();
@@ -93,7 +94,6 @@ struct RosbagSource::Impl {
 
 void RosbagSource::Impl::check_topics(std::vector<std::string>& readable) {
   rosbag::View all(bag);
-  std::map<std::string, std::string> type_of;
   for (const rosbag::ConnectionInfo* c : all.getConnections()) type_of[c->topic] = c->datatype;
   for (const auto& [topic, role] : configured_topics(options.topics)) {
     const auto found = type_of.find(topic);
@@ -339,5 +339,9 @@ std::optional<SensorMessage> RosbagSource::next() {
 const SourceSummary& RosbagSource::summary() const { return impl_->summary; }
 
 AccelUnit RosbagSource::accel_unit() const { return impl_->unit; }
+
+const std::map<std::string, std::string>& RosbagSource::topic_types() const {
+  return impl_->type_of;
+}
 
 }  // namespace livgo::ingest

@@ -3,6 +3,7 @@
 // (RigTopics) converted to core types, in record-time order (header stamps may be slightly out
 // of order: MergedStream's reorder window sorts them).
 #include <memory>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -46,6 +47,8 @@ class RosbagSource : public Source {
 
   // The accelerometer unit applied (the configured one, or the detected one).
   AccelUnit accel_unit() const;
+  // Every topic of the bag with its message type (configured or not).
+  const std::map<std::string, std::string>& topic_types() const;
 
  private:
   struct Impl;

@@ -194,6 +194,24 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   }
   const auto span = bag->record_span();
   const bool use_gnss = options.estimator.gnss.enable;
+  // A configured topic the bag does not have: say so before any processing.
+  {
+    const auto& types = bag->topic_types();
+    std::string available;
+    for (const auto& [topic, type] : types) available += (available.empty() ? "" : ", ") + topic;
+    const auto& topics = options.estimator.rig.topics;
+    for (const auto& [role, topic] : {std::pair<const char*, const std::string&>{"lidar", topics.lidar},
+                                      {"imu", topics.imu}}) {
+      if (!types.count(topic)) {
+        throw InputError(request.bag_path, std::string("no topic '") + topic + "' (rig.topics." +
+                                               role + "); the bag has: " + available);
+      }
+    }
+    if (use_gnss && request.obs_paths.empty() && !types.count(topics.gnss_meas)) {
+      spdlog::warn("{}: no GNSS topic '{}' (rig.topics.gnss_meas) and no --obs file: running as LIO",
+                   request.bag_path, topics.gnss_meas);
+    }
+  }
   std::optional<rtk::Navigation> navigation;
   if (use_gnss && !request.nav_paths.empty()) navigation = rtk::read_rinex_nav(request.nav_paths);
   if (use_gnss) {

@@ -199,8 +199,10 @@ bool GnssFusion::add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector
     b.t_gnss = epoch.t;
     b.antenna_enu = enu_->from_ecef(f.position_ecef);
     b.covariance = R * f.position_covariance * R.transpose();
+    // The epoch's own Doppler velocity, not the filter's: a constant-velocity filter lags
+    // behind accelerations, which DTW would read as a time offset (56 ms on the urban drive).
     b.has_speed = f.spp.has_velocity;
-    b.speed_mps = f.velocity_ecef.norm();
+    b.speed_mps = f.spp.velocity_ecef.norm();
     bootstrap_.push_back(b);
     while (diff_seconds(epoch.t, bootstrap_.front().t_gnss) > options_.bootstrap_window_s) {
       bootstrap_.pop_front();
@@ -285,10 +287,15 @@ Eigen::Matrix3d GnssFusion::to_enu_rotation(const Eigen::Matrix3d& G_R) const {
 
 bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   if (!options_.refine_alignment || !bootstrap_filter_) return false;
+  // The GNSS-only filter runs at the sampling rate only: its cost (about as much as the
+  // fusion's own update) is then paid once per sample, not per epoch.
+  if (last_refine_sample_ &&
+      diff_seconds(epoch.t, *last_refine_sample_) < options_.refine_sample_s - 1e-3) {
+    return false;
+  }
   const gnss::FilterEpoch f = bootstrap_filter_->process(epoch);
-  if (f.valid() && f.spp.valid() &&
-      (!last_refine_sample_ ||
-       diff_seconds(epoch.t, *last_refine_sample_) >= options_.refine_sample_s)) {
+  last_refine_sample_ = epoch.t;
+  if (f.valid() && f.spp.valid()) {
     const Eigen::Matrix3d& R = enu_->rotation_from_ecef();
     AlignmentSample a;
     a.G_R_I = prior.R;
@@ -296,7 +303,6 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
     a.E_p_r = enu_->from_ecef(f.position_ecef);
     a.covariance = R * f.position_covariance * R.transpose();
     refine_samples_.push_back(a);
-    last_refine_sample_ = epoch.t;
   }
   if (last_refine_ && diff_seconds(epoch.t, *last_refine_) < options_.refine_every_s) return false;
   last_refine_ = epoch.t;

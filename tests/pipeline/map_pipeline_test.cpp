@@ -178,8 +178,31 @@ TEST(MapPipeline, WrongLidarTopicIsNamed) {
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/no/such/topic"), std::string::npos) << e.what();
+    // ... and which topics the bag has instead.
+    EXPECT_NE(std::string(e.what()).find("/livox/avia/imu"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(out));
+}
+
+// GNSS that never yields a usable solution (here: a C/N0 mask nothing passes): the run is
+// LIO, and stats.json says why.
+TEST(MapPipeline, GnssThatNeverPassesLeavesAReason) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  const auto options = pipeline::load_map_options(
+      log + "/livgo.yaml", {"gnss.enable=true", "gnss.spp.mask.min_cn0_dbhz=99"});
+  const fs::path out = scratch("gnss_never");
+  pipeline::MapRequest request;
+  request.bag_path = log + "/log.bag";
+  request.output_dir = out.string();
+  request.max_duration_s = 6.0;
+  Progress progress;
+  CancelToken cancel;
+  const auto summary = pipeline::run_map(request, options, progress, cancel);
+  EXPECT_FALSE(summary.georeferenced);
+  const auto stats = nlohmann::json::parse(std::ifstream(out / "stats.json"));
+  const std::string status = stats["gnss"]["status"].get<std::string>();
+  EXPECT_NE(status.find("no GNSS solution"), std::string::npos) << status;
 }
 
 TEST(MapPipeline, CancelLeavesNoOutputFolder) {
