@@ -473,7 +473,7 @@ void Estimator::process_scan(const LidarScan& scan) {
   }
   r.state = state_;
   r.covariance = covariance_;
-  if (gnss_ && !gnss_->georeferenced()) {
+  if (gnss_) {
     gnss_->add_livo(fusion::LivoSample{state_.t, state_.R, state_.p, state_.v,
                                        last_imu_.gyro - state_.gyro_bias});
   }

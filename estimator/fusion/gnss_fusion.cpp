@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/lie.hpp"
@@ -27,6 +28,27 @@ size_t type_index(MeasurementType type) { return static_cast<size_t>(type); }
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// RMS of GNSS speed minus the interpolated LIVO speed at t - offset, over the GNSS samples
+// inside the LIVO span (infinity when none).
+double speed_misfit_mps(const std::vector<SpeedSample>& livo, const std::vector<SpeedSample>& gnss,
+                        double offset_s) {
+  double sum = 0.0;
+  int n = 0;
+  size_t j = 1;
+  for (const auto& g : gnss) {
+    const double t = g.t_s - offset_s;
+    if (t < livo.front().t_s || t > livo.back().t_s) continue;
+    while (j + 1 < livo.size() && livo[j].t_s < t) ++j;
+    const auto& a = livo[j - 1];
+    const auto& b = livo[j];
+    const double w = b.t_s > a.t_s ? (t - a.t_s) / (b.t_s - a.t_s) : 0.0;
+    const double d = g.speed_mps - ((1.0 - w) * a.speed_mps + w * b.speed_mps);
+    sum += d * d;
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : std::numeric_limits<double>::infinity();
 }
 
 double median(std::vector<double> v) {
@@ -88,6 +110,10 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("refine_alignment", refine_alignment,
           "re-solve E_T_G and the lever arm over the run as it goes on");
   s.field("refine_every_s", refine_every_s, "seconds between refinements");
+  s.field("refine_time_offset", refine_time_offset, "re-estimate the time offset as well");
+  s.field("time_window_s", time_window_s, "speed history the time-offset refinement uses, s");
+  s.field("time_refine_ratio", time_refine_ratio,
+          "a refined offset is taken when its speed misfit is below this times the current's");
   s.field("refine_sample_s", refine_sample_s, "one refinement sample per this many seconds");
   s.section("spp", spp);
   s.section("bootstrap_filter", bootstrap_filter);
@@ -154,7 +180,15 @@ const rtk::Navigation& GnssFusion::navigation() {
 // ---- bootstrap ------------------------------------------------------------------------------
 
 void GnssFusion::add_livo(const LivoSample& sample) {
-  if (georeferenced()) return;
+  if (georeferenced()) {
+    if (!options_.refine_time_offset) return;
+    const Eigen::Vector3d lever = georeference_->alignment.lever_arm;
+    livo_speeds_.push_back({sample.t, (sample.v + sample.R * sample.omega.cross(lever)).norm()});
+    while (diff_seconds(sample.t, livo_speeds_.front().t) > options_.time_window_s + 2.0) {
+      livo_speeds_.pop_front();
+    }
+    return;
+  }
   if (!livo_.empty() && !(livo_.back().t < sample.t)) return;
   livo_.push_back(sample);
   while (livo_.size() > 2 &&
@@ -285,6 +319,23 @@ Eigen::Matrix3d GnssFusion::to_enu_rotation(const Eigen::Matrix3d& G_R) const {
 
 // ---- updates --------------------------------------------------------------------------------
 
+void GnssFusion::refine_time_offset(Time now_gnss) {
+  if (!options_.refine_time_offset || livo_speeds_.size() < 2 || gnss_speeds_.size() < 2) return;
+  const Time t0 = livo_speeds_.front().t;
+  std::vector<SpeedSample> livo, gnss;
+  for (const auto& s : livo_speeds_) livo.push_back({diff_seconds(s.t, t0), s.speed_mps});
+  for (const auto& s : gnss_speeds_) gnss.push_back({diff_seconds(s.t, t0), s.speed_mps});
+  const TimeOffsetEstimate e = estimate_time_offset(livo, gnss, options_.time_calibration);
+  if (!e.ok) return;
+  // Only a clearly better fit replaces the offset in use: at near-constant speed (a UAV at
+  // cruise) the misfit curve is flat and its minimum wanders with the noise.
+  const double current = speed_misfit_mps(livo, gnss, georeference_->time_offset_s);
+  if (!(e.rms_mps < options_.time_refine_ratio * current)) return;
+  georeference_->time_offset_s = e.offset_s;
+  georeference_->time_calibration = e;
+  (void)now_gnss;
+}
+
 bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   if (!options_.refine_alignment || !bootstrap_filter_) return false;
   // The GNSS-only filter runs at the sampling rate only: its cost (about as much as the
@@ -306,6 +357,7 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   }
   if (last_refine_ && diff_seconds(epoch.t, *last_refine_) < options_.refine_every_s) return false;
   last_refine_ = epoch.t;
+  refine_time_offset(epoch.t);
   const AlignmentResult alignment =
       align_to_enu(refine_samples_, prior.gravity, lever_arm_guess_, options_.alignment);
   if (!alignment.ok) return false;
@@ -361,6 +413,12 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
 
   // RAIM screening from the predicted antenna position (paper: "GNSS Internal Integrity").
   const gnss::SppSolution spp = gnss::solve_spp(epoch, nav, options_.spp, antenna.position);
+  if (options_.refine_time_offset && spp.valid() && spp.has_velocity) {
+    gnss_speeds_.push_back({epoch.t, spp.velocity_ecef.norm()});
+    while (diff_seconds(epoch.t, gnss_speeds_.front().t) > options_.time_window_s) {
+      gnss_speeds_.pop_front();
+    }
+  }
   const gnss::SlipReport slips = slips_.update(epoch);
   const bool fresh_drift = !std::any_of(clock_initialized_.begin(), clock_initialized_.end(),
                                         [](bool b) { return b; });

@@ -80,6 +80,12 @@ struct GnssFusionOptions {
   bool follow_gravity = true;
   double refine_every_s = 10.0;
   double refine_sample_s = 1.0;
+  // The time offset too, by the same DTW over the last time_window_s: the first calibration
+  // reads the odometry's speed while it starts, when LIO lags (54 ms on the urban drive's
+  // first 30 s against 2 ms later).
+  bool refine_time_offset = true;
+  double time_window_s = 60.0;
+  double time_refine_ratio = 0.8;
 
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
   gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
@@ -149,7 +155,8 @@ class GnssFusion {
   // Why the bootstrap has not finished yet (empty once georeferenced).
   const std::string& bootstrap_status() const { return bootstrap_status_; }
 
-  // Bootstrap: record a LIVO frame / a GNSS epoch. The epoch goes through the GNSS-only
+  // Record a LIVO frame (bootstrap; afterwards its speed for the time-offset refinement) /
+  // a GNSS epoch (bootstrap). The epoch goes through the GNSS-only
   // filter; then an initialisation is attempted when due, with `gravity_G` the filter's
   // gravity. Returns true when this call georeferenced the run.
   void add_livo(const LivoSample& sample);
@@ -216,6 +223,12 @@ class GnssFusion {
   int init_attempts_ = 0;
   std::optional<Georeference> georeference_;
   std::vector<AlignmentSample> refine_samples_;
+  struct TimedSpeed {
+    Time t;
+    double speed_mps;
+  };
+  std::deque<TimedSpeed> livo_speeds_, gnss_speeds_;  // after the georeference
+  void refine_time_offset(Time now_gnss);
   std::optional<Time> last_refine_sample_, last_refine_;
   int refinements_ = 0;
   gnss::LocalToEcef G_to_ecef_;
