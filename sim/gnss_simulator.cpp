@@ -43,6 +43,20 @@ double clamp_sigma(double min_value, double max_value, double elevation_rad) {
 void validate(const GnssSimOptions& o) {
   auto fail = [](const std::string& what) { throw Error("gnss: " + what); };
   if (o.rate_hz < 1 || o.rate_hz > 20) fail("rate_hz must be within 1-20");
+  if (o.outages.size() % 2 != 0) fail("outages: pairs [start_s, end_s, ...] expected");
+  for (size_t i = 0; i + 1 < o.outages.size(); i += 2) {
+    if (!(o.outages[i] < o.outages[i + 1])) fail("outages: start must be before end");
+  }
+  if (o.nlos_injections.size() % 4 != 0) {
+    fail("nlos_injections: quadruples [start_s, end_s, extra_path_m, fraction, ...] expected");
+  }
+  for (size_t i = 0; i + 3 < o.nlos_injections.size(); i += 4) {
+    if (!(o.nlos_injections[i] < o.nlos_injections[i + 1])) {
+      fail("nlos_injections: start must be before end");
+    }
+    const double f = o.nlos_injections[i + 3];
+    if (!(f > 0.0 && f <= 1.0)) fail("nlos_injections: fraction must be in (0, 1]");
+  }
   const std::pair<const char*, double> non_negative[] = {
       {"code_sigma_min_m", o.code_sigma_min_m},
       {"code_sigma_max_m", o.code_sigma_max_m},
@@ -226,6 +240,9 @@ void GnssSimOptions::bind(ConfigSection& s) {
   s.field("seed", seed, "random seed of noise, ambiguities and events");
   s.field("enable_noise", enable_noise,
           "false: no noise, clock random walk, atmosphere residuals or multipath");
+  s.field("outages", outages, "injected outages: [start_s, end_s, ...]");
+  s.field("nlos_injections", nlos_injections,
+          "injected NLOS: [start_s, end_s, extra_path_m, fraction, ...]");
   s.field("code_sigma_min_m", code_sigma_min_m, "pseudorange sigma at zenith, m");
   s.field("code_sigma_max_m", code_sigma_max_m, "pseudorange sigma at low elevation, m");
   s.field("phase_sigma_min_m", phase_sigma_min_m, "carrier phase sigma at zenith, m");

@@ -69,6 +69,13 @@ struct GnssSimOptions {
   double doppler_sigma_min_hz = 0.03;
   double doppler_sigma_max_hz = 0.1;
 
+  // Injected failures, for robustness tests (scenario seconds): `outages` [start, end, ...]
+  // drop every observation; `nlos_injections` [start, end, extra_path_m, fraction, ...] delay
+  // code and carrier of that fraction of the tracked satellites (every k-th by number) by the
+  // extra path, as a reflection would (Doppler unchanged: the extra path is constant).
+  std::vector<double> outages;
+  std::vector<double> nlos_injections;
+
   // C/N0 = base + gain sin(el) + second-band offset - NLOS penalty + jitter, dB-Hz.
   double cn0_base_dbhz = 30.0;
   double cn0_elevation_gain_db = 20.0;

@@ -81,6 +81,39 @@ LineOfSight GnssStage::line_of_sight(const Eigen::Vector3d& antenna_enu,
   return los;
 }
 
+void GnssStage::apply_injections(double t, GnssSimEpoch& sim, EpochResult& result) const {
+  const auto& out = options_.outages;
+  for (size_t i = 0; i + 1 < out.size(); i += 2) {
+    if (t >= out[i] && t < out[i + 1]) {
+      sim.epoch.observations.clear();
+      result.tracked_satellites = 0;
+      return;
+    }
+  }
+  const auto& inj = options_.nlos_injections;
+  for (size_t i = 0; i + 3 < inj.size(); i += 4) {
+    if (!(t >= inj[i] && t < inj[i + 1])) continue;
+    const double extra = inj[i + 2];
+    const int every = std::max(1, static_cast<int>(std::lround(1.0 / inj[i + 3])));
+    // The tracked satellites in number order; every k-th one is reflected.
+    std::vector<SatelliteId> sats;
+    for (const auto& o : sim.epoch.observations) {
+      if (std::find(sats.begin(), sats.end(), o.sat) == sats.end()) sats.push_back(o.sat);
+    }
+    std::sort(sats.begin(), sats.end());
+    for (size_t k = 0; k < sats.size(); ++k) {
+      if (static_cast<int>(k) % every != 0) continue;
+      ++result.nlos_satellites;
+      for (auto& o : sim.epoch.observations) {
+        if (o.sat != sats[k]) continue;
+        o.pseudorange_m += extra;
+        const double lambda = o.wavelength_m();
+        if (std::isfinite(lambda)) o.carrier_phase_cycles += extra / lambda;
+      }
+    }
+  }
+}
+
 GnssStage::EpochResult GnssStage::epoch(double t, const KinematicState& body) {
   const Eigen::Vector3d antenna_enu = body.p + body.R * lever_arm_;
   const Eigen::Vector3d antenna_velocity_enu = body.v + body.R * body.omega.cross(lever_arm_);
@@ -122,6 +155,7 @@ GnssStage::EpochResult GnssStage::epoch(double t, const KinematicState& body) {
     for (auto& o : sim.epoch.observations)
       if (o.sat == s.sat) o.cn0_dbhz -= kFoliageCn0PenaltyDb * std::min(n, kMaxFoliageCrossings);
   }
+  apply_injections(t, sim, result);
   result.written = !sim.epoch.observations.empty();
   result.epoch = sim.epoch;
   if (result.written) epochs_.push_back(sim.epoch);

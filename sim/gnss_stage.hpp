@@ -47,6 +47,8 @@ class GnssStage {
   void write_rinex(const std::string& obs_path, const std::string& nav_path) const;
 
  private:
+  // The options' injected outages and NLOS (scenario seconds t).
+  void apply_injections(double t, GnssSimEpoch& sim, EpochResult& result) const;
   LineOfSight line_of_sight(const Eigen::Vector3d& antenna_enu,
                             const Eigen::Vector3d& satellite_ecef, int* foliage_crossings) const;
   double nearest_wall_m(const Eigen::Vector3d& antenna_enu) const;

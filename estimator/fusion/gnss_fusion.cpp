@@ -476,8 +476,10 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
       count(MeasurementType::pseudorange, Outcome::unavailable);
       continue;
     }
+    // SPP computed it for the same signal (the screening just ran on this epoch).
     const auto satellite =
-        gnss::satellite_at_transmission(nav, s.sat, epoch.t, primary->pseudorange_m, 1);
+        s.satellite ? s.satellite
+                    : gnss::satellite_at_transmission(nav, s.sat, epoch.t, primary->pseudorange_m, 1);
     if (!satellite) {
       count(MeasurementType::pseudorange, Outcome::unavailable);
       continue;

@@ -537,6 +537,7 @@ SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
     } else {
       report.code = *code;
       satellite = satellite_at_transmission(navigation, sat, epoch.t, first->pseudorange_m);
+      report.satellite = satellite;
       if (!satellite) {
         report.exclusion = Exclusion::no_ephemeris;
       } else if (!satellite->state.healthy ||

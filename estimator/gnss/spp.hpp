@@ -96,6 +96,9 @@ struct SppSatellite {
   SatelliteId sat;
   Exclusion exclusion = Exclusion::none;
   CodeMeasurement code;                           // the measurement used (or that would have been)
+  // The satellite at transmission for `code` (set once computed), so that later stages of the
+  // same epoch need not recompute it.
+  std::optional<SatelliteAtTransmission> satellite;
   double azimuth_rad = 0.0, elevation_rad = 0.0;  // at the final position (0 if not computed)
   // Of the final solution (NaN for a satellite not in it).
   double residual_m;

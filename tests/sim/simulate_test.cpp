@@ -158,6 +158,47 @@ TEST(Simulate, DeterministicForASeed) {
   }
 }
 
+// Injected failures (gnss.outages, gnss.nlos_injections): no epoch inside the outage, and
+// inside the injection every other satellite's code is 100 m longer than without it.
+TEST(Simulate, GnssInjectionsDropAndDelay) {
+  const fs::path a = scratch("inj_none"), b = scratch("inj");
+  ASSERT_EQ(run_livgo("simulate --scenario open --duration 3 --seed 4 --set scenario.camera=false "
+                      "--set scenario.lidar=false -o " + a.string()).exit_code, 0);
+  const auto r = run_livgo(
+      "simulate --scenario open --duration 3 --seed 4 --set scenario.camera=false "
+      "--set scenario.lidar=false --set gnss.outages=[1,1.5] "
+      "--set gnss.nlos_injections=[2,2.5,100,0.5] -o " + b.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto nav = rtk::read_rinex_nav({(a / "gnss.nav").string()});
+  const auto plain = rtk::read_rinex_obs((a / "gnss.obs").string(), &nav);
+  const auto injected = rtk::read_rinex_obs((b / "gnss.obs").string(), &nav);
+  const Time start = plain.epochs.front().t;
+  int delayed = 0, unchanged = 0;
+  for (const auto& e : injected.epochs) {
+    const double t = diff_seconds(e.t, start);
+    // Scenario seconds accumulate in steps of 0.1: stay clear of the window's edges.
+    EXPECT_FALSE(t > 1.05 && t < 1.45) << "epoch inside the outage at " << t;
+    if (!(t > 2.05 && t < 2.45)) continue;
+    for (const auto& p : plain.epochs) {
+      if (!(p.t == e.t)) continue;
+      ASSERT_EQ(p.observations.size(), e.observations.size());
+      for (size_t i = 0; i < e.observations.size(); ++i) {
+        const double d = e.observations[i].pseudorange_m - p.observations[i].pseudorange_m;
+        if (std::abs(d - 100.0) < 1e-3) ++delayed;
+        if (std::abs(d) < 1e-3) ++unchanged;
+      }
+    }
+  }
+  EXPECT_GT(delayed, 0);
+  EXPECT_GT(unchanged, 0);
+  EXPECT_GT(plain.epochs.size(), injected.epochs.size());
+  // Malformed lists are one clear error.
+  const auto bad = run_livgo("simulate --scenario open --duration 1 --set gnss.outages=[1] -o " +
+                             scratch("inj_bad").string());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("outages"), std::string::npos) << bad.output;
+}
+
 TEST(Simulate, BadInputGivesOneLineAndLeavesNothing) {
   auto r = run_livgo("simulate --scenario moon -o /tmp/livgo_simulate_test/x");
   EXPECT_EQ(r.exit_code, 2) << r.output;
