@@ -45,22 +45,28 @@ std::vector<FrameRow> read_frames(const fs::path& path, double shift_s, double s
   return rows;
 }
 
+// `livgo map` on the simulated log into WORK/map, with the log's livgo.yaml adjusted by `adjust`.
+template <class Adjust>
+pipeline::MapSummary map_log(const RunContext& ctx, Adjust&& adjust) {
+  const fs::path log(ctx.log_dir);
+  pipeline::MapOptions options = pipeline::load_map_options((log / "livgo.yaml").string());
+  options.estimator.visual.enable = false;
+  adjust(options);
+  pipeline::MapRequest request;
+  request.bag_path = (log / "log.bag").string();
+  request.output_dir = (fs::path(ctx.work_dir) / "map").string();
+  Progress progress;
+  static const CancelToken never;
+  return pipeline::run_map(request, options, progress, ctx.cancel ? *ctx.cancel : never);
+}
+
 }  // namespace
 
 RunOutput run_lio(const RunContext& ctx) {
   const fs::path log(ctx.log_dir);
   const fs::path work(ctx.work_dir);
-  pipeline::MapOptions options = pipeline::load_map_options((log / "livgo.yaml").string());
-  options.estimator.gnss.enable = false;
-  options.estimator.visual.enable = false;
-
-  pipeline::MapRequest request;
-  request.bag_path = (log / "log.bag").string();
-  request.output_dir = (work / "map").string();
-  Progress progress;
-  static const CancelToken never;
   const pipeline::MapSummary summary =
-      pipeline::run_map(request, options, progress, ctx.cancel ? *ctx.cancel : never);
+      map_log(ctx, [](pipeline::MapOptions& o) { o.estimator.gnss.enable = false; });
 
   const LogTruth truth = read_log_truth(log.string());
   RunOutput out;
@@ -143,18 +149,10 @@ std::vector<ModeInterval> read_gnss_modes(const fs::path& path, double start_gps
 RunOutput run_lio_gnss(const RunContext& ctx, fusion::Rejection rejection) {
   const fs::path log(ctx.log_dir);
   const fs::path work(ctx.work_dir);
-  pipeline::MapOptions options = pipeline::load_map_options((log / "livgo.yaml").string());
-  options.estimator.gnss.enable = true;
-  options.estimator.gnss.rejection = rejection;
-  options.estimator.visual.enable = false;
-
-  pipeline::MapRequest request;
-  request.bag_path = (log / "log.bag").string();
-  request.output_dir = (work / "map").string();
-  Progress progress;
-  static const CancelToken never;
-  const pipeline::MapSummary summary =
-      pipeline::run_map(request, options, progress, ctx.cancel ? *ctx.cancel : never);
+  const pipeline::MapSummary summary = map_log(ctx, [&](pipeline::MapOptions& o) {
+    o.estimator.gnss.enable = true;
+    o.estimator.gnss.rejection = rejection;
+  });
   if (!summary.georeferenced) throw Error("livgo map did not georeference: " + summary.gnss_status);
 
   const LogTruth truth = read_log_truth(log.string());
