@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `make demo`: what livgo can do so far, on a built-in sample. Grows with every module
-# (simulate -> map -> eval); today: simulate a short campus walk, map it with the LiDAR-inertial
-# odometry, and compare the trajectory with the simulator's ground truth.
+# (simulate -> map -> eval); today: simulate a short campus walk, map and georeference it with
+# the LiDAR-inertial odometry and the GNSS fusion, and compare with the simulator's ground truth.
 set -euo pipefail
 build=${1:-build}
 livgo="$build/livgo"
@@ -30,26 +30,18 @@ for topic in sorted(info):
     print(f"  {topic:40s} {info[topic].msg_type:36s} {info[topic].message_count:6d}")
 PY
 fi
-step "livgo map --config $out/campus/livgo.yaml --bag $out/campus/log.bag -o $out/campus_map (LIO)"
-"$livgo" map --config "$out/campus/livgo.yaml" --bag "$out/campus/log.bag" --force \
-  -o "$out/campus_map"
+step "livgo map --config $out/campus/livgo.yaml --set gnss.enable=true --bag $out/campus/log.bag -o $out/campus_map (LIO + GNSS)"
+"$livgo" map --config "$out/campus/livgo.yaml" --set gnss.enable=true \
+  --bag "$out/campus/log.bag" --force -o "$out/campus_map"
 ls -l "$out/campus_map"
-# The LIO runs on the recorder's clock; the truth is GPS time. The fusion will estimate the
-# offset (DTW); for this comparison take the simulator's true value from scenario.yaml.
-offset=$(sed -n '/^truth:/,/^[a-z]/s/^  gnss_time_offset_s: //p' "$out/campus/scenario.yaml")
-/usr/bin/python3 - "$out/campus_map/trajectory_local.tum" "$out/campus_map/trajectory_gps.tum" \
-  "$offset" <<'PY'
-import sys
-src, dst, offset = sys.argv[1], sys.argv[2], float(sys.argv[3])
-with open(src) as f, open(dst, "w") as g:
-    for line in f:
-        if line.startswith("#"):
-            g.write(line)
-            continue
-        t, rest = line.split(" ", 1)
-        g.write(f"{float(t) + offset:.9f} {rest}")
-PY
-step "livgo eval --gt $out/campus/groundtruth.tum --est $out/campus_map/trajectory_gps.tum (SE3 aligned)"
-"$livgo" eval --gt "$out/campus/groundtruth.tum" --est "$out/campus_map/trajectory_gps.tum" 2>/dev/null
+step "georef.json: GNSS time offset (DTW; the simulator's truth is 0.12 s), E_T_G, lever arm"
+sed -n '1,200p' "$out/campus_map/georef.json" | grep -E '"time_offset_s"|"yaw_deg"|"alignment_rms_m"' || true
+step "livgo eval --gt $out/campus/groundtruth.tum --est $out/campus_map/trajectory_enu.tum --align none (absolute, ENU)"
+"$livgo" eval --gt "$out/campus/groundtruth.tum" --est "$out/campus_map/trajectory_enu.tum" \
+  --align none 2>/dev/null
+step "the same, SE3 aligned"
+"$livgo" eval --gt "$out/campus/groundtruth.tum" --est "$out/campus_map/trajectory_enu.tum" 2>/dev/null
+echo
+echo "outputs: $out/campus_map (trajectory_enu.tum, trajectory.kml, trajectory.geojson, map.ply in ENU, georef.json, gnss.csv, stats.json)"
 step "livgo time 2017-01-01T00:00:00Z (the last leap second)"
 "$livgo" time 2017-01-01T00:00:00Z
