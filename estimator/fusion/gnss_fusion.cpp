@@ -353,7 +353,7 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
     a.G_p_I = prior.p;
     a.E_p_r = enu_->from_ecef(f.position_ecef);
     a.covariance = R * f.position_covariance * R.transpose();
-    refine_samples_.push_back(a);
+    pending_sample_ = a;  // kept if this epoch's update finds its GNSS clean (see update())
   }
   if (last_refine_ && diff_seconds(epoch.t, *last_refine_) < options_.refine_every_s) return false;
   last_refine_ = epoch.t;
@@ -629,6 +629,14 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     }
   }
   if (has_code && report.applied) last_code_update_ = x.t;
+  // The refinement takes the GNSS-only position of an epoch only when nothing of it had to be
+  // excluded here: the GNSS-only filter smooths NLOS into metres of bias rather than
+  // rejecting it, and the alignment would carry that bias into the whole run.
+  if (pending_sample_) {
+    const auto& pr = counts[type_index(MeasurementType::pseudorange)];
+    if (pr.raim + pr.gate == 0 && pr.used >= 4) refine_samples_.push_back(*pending_sample_);
+    pending_sample_.reset();
+  }
   // The posterior becomes the next epoch's fixed TDCP anchor.
   anchor_.antenna_ecef = antenna_in_ecef(x, geometry).position;
   anchor_.clock_bias_m = x.clock_bias_m;

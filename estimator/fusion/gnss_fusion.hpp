@@ -223,6 +223,7 @@ class GnssFusion {
   int init_attempts_ = 0;
   std::optional<Georeference> georeference_;
   std::vector<AlignmentSample> refine_samples_;
+  std::optional<AlignmentSample> pending_sample_;
   struct TimedSpeed {
     Time t;
     double speed_mps;
