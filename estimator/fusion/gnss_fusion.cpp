@@ -93,8 +93,10 @@ void GnssFusionOptions::bind(ConfigSection& s) {
           EnumNames<Rejection>{{"dual", Rejection::dual},
                                {"chi2", Rejection::chi2},
                                {"none", Rejection::none}},
-          "dual: Mode A/B by degeneracy; chi2: always gate; none: no RAIM, no gate");
+          "dual: Mode A/B by degeneracy; chi2: always gate; none: no gate (RAIM only)");
   s.field("chi2_probability", chi2_probability, "Mode A gate probability (1 dof)");
+  s.field("mode_b_gate_sigmas", mode_b_gate_sigmas,
+          "Mode B still drops innovations beyond this many sigmas of the prior (0: none)");
   s.field("mode_threshold", mode_threshold,
           "lambda_th on the smoothed lambda_min, m^-2; <= 0: degeneracy.threshold");
   s.field("max_rejected_fraction", max_rejected_fraction,
@@ -492,7 +494,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     }
     ++report.satellites;
     next_anchor[s.sat] = AnchorSatellite{*primary, *satellite};
-    if (raim_excluded && options_.rejection != Rejection::none) {
+    if (raim_excluded) {
       count(MeasurementType::pseudorange, Outcome::raim);
       count(MeasurementType::doppler, Outcome::raim);
       count(MeasurementType::tdcp, Outcome::raim);
@@ -514,7 +516,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     }
     if (options_.use_doppler && std::isfinite(primary->doppler_hz)) {
       const bool doppler_raim = spp.has_velocity && s.exclusion == gnss::Exclusion::none &&
-                                !s.doppler_used && options_.rejection != Rejection::none;
+                                !s.doppler_used;
       const double variance = gnss::measurement_variance(
           options_.spp.noise, gnss::Observable::doppler, s.sat.system, look.elevation_rad,
           primary->cn0_dbhz);
@@ -593,10 +595,18 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
                                  : rows[i].type == RowType::doppler   ? MeasurementType::doppler
                                                                       : MeasurementType::tdcp;
     if (type == MeasurementType::pseudorange) ++code_rows;
-    if (mode == FusionMode::A) {
+    {
+      // Mode A: the chi-square gate. Mode B takes what RAIM passed, but not what is impossible
+      // given the prior (mode_b_gate_sigmas): without it NLOS that RAIM let through made an
+      // always-Mode-B urban drive diverge to kilometres.
       const double v = prior[i].variance / rows[i].variance_scale;
       const double S = (prior[i].jacobian * Pg * prior[i].jacobian.transpose())(0, 0) + v;
-      if (!(prior[i].residual * prior[i].residual < threshold * S)) {
+      // `none`, the ablation, has no gate at all.
+      const double b = options_.rejection == Rejection::none ? 0.0 : options_.mode_b_gate_sigmas;
+      const double limit = mode == FusionMode::A ? threshold
+                           : b > 0.0             ? b * b
+                                                 : std::numeric_limits<double>::infinity();
+      if (!(prior[i].residual * prior[i].residual < limit * S)) {
         count(type, Outcome::gate);
         if (type == MeasurementType::pseudorange) ++code_rejected;
         continue;

@@ -39,7 +39,10 @@ namespace livgo::fusion {
 enum class Rejection : std::uint8_t {
   dual,  // Mode A / Mode B by the degeneracy measure (the paper)
   chi2,  // always Mode A
-  none,  // no RAIM exclusion, no gate: every measurement that passes the masks (ablation)
+  // No degeneracy-dependent rejection: always Mode B, everything RAIM passed (the paper's
+  // "w/o rejection"; RAIM is the GNSS's internal check, the first level of the hierarchy).
+  // No safety gate either (mode_b_gate_sigmas): the urban drive diverges to kilometres.
+  none,
 };
 const char* to_string(Rejection rejection);
 
@@ -52,6 +55,9 @@ struct GnssFusionOptions {
   Rejection rejection = Rejection::dual;
   // Mode A's per-measurement gate, chi-square (1 dof) probability.
   double chi2_probability = 0.999;
+  // Mode B's only gate: innovations beyond this many sigmas of the prior are impossible, not
+  // information (<= 0: none, the paper's Mode B as written).
+  double mode_b_gate_sigmas = 10.0;
   // lambda_th on the smoothed position lambda_min; <= 0: the `degeneracy` section's threshold.
   double mode_threshold = 0.0;
   // Mode A rejects measurements against the LIVO prior; when it rejects more than this
