@@ -389,6 +389,84 @@ void GnssFusion::initialize_clocks(const gnss::SppSolution& spp, esikf::State& x
   }
 }
 
+std::vector<RowLinearization> GnssFusion::linearize_rows(
+    const std::vector<GnssRow>& rows, const esikf::State& x,
+    const gnss::AntennaKinematics& antenna) const {
+  std::vector<RowLinearization> out;
+  out.reserve(rows.size());
+  for (const auto& row : rows) out.push_back(linearize_row(row, x, antenna, anchor_));
+  return out;
+}
+
+bool GnssFusion::reseed_clocks(const std::vector<GnssRow>& rows,
+                               const std::vector<RowLinearization>& prior, esikf::State& x,
+                               esikf::Covariance& P, GnssEpochReport& report) const {
+  std::array<std::vector<double>, kNumClockSystems> innovations;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].type == RowType::pseudorange) {
+      innovations[static_cast<size_t>(rows[i].pseudorange.clock)].push_back(prior[i].residual);
+    }
+  }
+  bool reseeded = false;
+  for (int k = 0; k < kNumClockSystems; ++k) {
+    const auto& v = innovations[static_cast<size_t>(k)];
+    if (v.size() < 2) continue;
+    const double m = median(v);
+    if (std::abs(m) <= options_.clock_reseed_m) continue;
+    x.clock_bias_m[k] += m;
+    P(idx::clock + k, idx::clock + k) +=
+        options_.clock_reseed_sigma_m * options_.clock_reseed_sigma_m;
+    report.clock_reseeded = true;
+    report.note = "receiver clock re-seeded by " + std::to_string(m) + " m";
+    reseeded = true;
+  }
+  return reseeded;
+}
+
+std::vector<GnssRow> GnssFusion::gate_rows(const std::vector<GnssRow>& rows,
+                                           const std::vector<RowLinearization>& prior,
+                                           const esikf::Covariance& P, FusionMode mode,
+                                           GnssEpochReport& report) {
+  const std::vector<int>& columns = gnss_columns();
+  Eigen::MatrixXd Pg(columns.size(), columns.size());
+  for (size_t i = 0; i < columns.size(); ++i) {
+    for (size_t j = 0; j < columns.size(); ++j) Pg(i, j) = P(columns[i], columns[j]);
+  }
+  // Mode A: the chi-square gate. Mode B takes what RAIM passed, but not what is impossible
+  // given the prior (mode_b_gate_sigmas): without it NLOS that RAIM let through made an
+  // always-Mode-B urban drive diverge to kilometres. `none`, the ablation, has no gate at all.
+  gnss::ChiSquareThresholds thresholds(options_.chi2_probability);
+  const double b = options_.rejection == Rejection::none ? 0.0 : options_.mode_b_gate_sigmas;
+  const double limit = mode == FusionMode::A ? thresholds(1)
+                       : b > 0.0             ? b * b
+                                             : std::numeric_limits<double>::infinity();
+  std::vector<GnssRow> accepted;
+  int code_rows = 0, code_rejected = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const MeasurementType type = rows[i].type == RowType::pseudorange ? MeasurementType::pseudorange
+                                 : rows[i].type == RowType::doppler   ? MeasurementType::doppler
+                                                                      : MeasurementType::tdcp;
+    if (type == MeasurementType::pseudorange) ++code_rows;
+    // The gate sees the noise itself, not the correlation-inflated weight of the update.
+    const double v = prior[i].variance / rows[i].variance_scale;
+    const double S = (prior[i].jacobian * Pg * prior[i].jacobian.transpose())(0, 0) + v;
+    if (!(prior[i].residual * prior[i].residual < limit * S)) {
+      report.counts[type_index(type)].add(Outcome::gate);
+      if (type == MeasurementType::pseudorange) ++code_rejected;
+      continue;
+    }
+    report.counts[type_index(type)].add(Outcome::used);
+    accepted.push_back(rows[i]);
+  }
+  if (mode == FusionMode::A && code_rows >= 4 &&
+      code_rejected > options_.max_rejected_fraction * code_rows) {
+    ++rejecting_epochs_;
+  } else if (mode == FusionMode::B || code_rows >= 4) {
+    rejecting_epochs_ = 0;
+  }
+  return accepted;
+}
+
 GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d& gyro,
                                    double lambda_min, esikf::State& x, esikf::Covariance& P,
                                    const esikf::IteratedUpdateOptions& update_options) {
@@ -553,74 +631,11 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     }
   }
 
-  // Prior innovations: clock re-seeding and the gate.
-  std::vector<RowLinearization> prior;
-  prior.reserve(rows.size());
-  for (const auto& row : rows) prior.push_back(linearize_row(row, x, antenna, anchor_));
-  {
-    std::array<std::vector<double>, kNumClockSystems> innovations;
-    for (size_t i = 0; i < rows.size(); ++i) {
-      if (rows[i].type == RowType::pseudorange) {
-        innovations[static_cast<size_t>(rows[i].pseudorange.clock)].push_back(prior[i].residual);
-      }
-    }
-    for (int k = 0; k < kNumClockSystems; ++k) {
-      const auto& v = innovations[static_cast<size_t>(k)];
-      if (v.size() < 2) continue;
-      const double m = median(v);
-      if (std::abs(m) <= options_.clock_reseed_m) continue;
-      x.clock_bias_m[k] += m;
-      P(idx::clock + k, idx::clock + k) += options_.clock_reseed_sigma_m * options_.clock_reseed_sigma_m;
-      report.clock_reseeded = true;
-      report.note = "receiver clock re-seeded by " + std::to_string(m) + " m";
-      for (size_t i = 0; i < rows.size(); ++i) {
-        if (rows[i].type == RowType::pseudorange &&
-            static_cast<int>(rows[i].pseudorange.clock) == k) {
-          prior[i].residual -= m;
-        }
-      }
-    }
-  }
-  const std::vector<int>& columns = gnss_columns();
-  Eigen::MatrixXd Pg(columns.size(), columns.size());
-  for (size_t i = 0; i < columns.size(); ++i) {
-    for (size_t j = 0; j < columns.size(); ++j) Pg(i, j) = P(columns[i], columns[j]);
-  }
-  gnss::ChiSquareThresholds thresholds(options_.chi2_probability);
-  const double threshold = thresholds(1);
-  std::vector<GnssRow> accepted;
-  int code_rows = 0, code_rejected = 0;
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const MeasurementType type = rows[i].type == RowType::pseudorange ? MeasurementType::pseudorange
-                                 : rows[i].type == RowType::doppler   ? MeasurementType::doppler
-                                                                      : MeasurementType::tdcp;
-    if (type == MeasurementType::pseudorange) ++code_rows;
-    {
-      // Mode A: the chi-square gate. Mode B takes what RAIM passed, but not what is impossible
-      // given the prior (mode_b_gate_sigmas): without it NLOS that RAIM let through made an
-      // always-Mode-B urban drive diverge to kilometres.
-      const double v = prior[i].variance / rows[i].variance_scale;
-      const double S = (prior[i].jacobian * Pg * prior[i].jacobian.transpose())(0, 0) + v;
-      // `none`, the ablation, has no gate at all.
-      const double b = options_.rejection == Rejection::none ? 0.0 : options_.mode_b_gate_sigmas;
-      const double limit = mode == FusionMode::A ? threshold
-                           : b > 0.0             ? b * b
-                                                 : std::numeric_limits<double>::infinity();
-      if (!(prior[i].residual * prior[i].residual < limit * S)) {
-        count(type, Outcome::gate);
-        if (type == MeasurementType::pseudorange) ++code_rejected;
-        continue;
-      }
-    }
-    count(type, Outcome::used);
-    accepted.push_back(rows[i]);
-  }
-  if (mode == FusionMode::A && code_rows >= 4 &&
-      code_rejected > options_.max_rejected_fraction * code_rows) {
-    ++rejecting_epochs_;
-  } else if (mode == FusionMode::B || code_rows >= 4) {
-    rejecting_epochs_ = 0;
-  }
+  // Prior innovations: clock re-seeding (then the rows again: TDCP depends on the clock too)
+  // and the gate.
+  std::vector<RowLinearization> prior = linearize_rows(rows, x, antenna);
+  if (reseed_clocks(rows, prior, x, P, report)) prior = linearize_rows(rows, x, antenna);
+  std::vector<GnssRow> accepted = gate_rows(rows, prior, P, mode, report);
 
   const bool has_code = std::any_of(accepted.begin(), accepted.end(), [](const GnssRow& r) {
     return r.type == RowType::pseudorange;

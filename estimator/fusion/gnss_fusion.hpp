@@ -30,6 +30,7 @@
 #include "estimator/esikf/iterated_update.hpp"
 #include "estimator/esikf/state.hpp"
 #include "estimator/fusion/enu_alignment.hpp"
+#include "estimator/fusion/gnss_update_model.hpp"
 #include "estimator/fusion/time_calibration.hpp"
 #include "estimator/gnss/gnss_filter.hpp"
 #include "estimator/gnss/spp.hpp"
@@ -205,6 +206,17 @@ class GnssFusion {
   bool refine(const GnssEpoch& epoch, const esikf::State& prior);
   std::optional<LivoSample> livo_at(Time t) const;
   void initialize_clocks(const gnss::SppSolution& spp, esikf::State& x, esikf::Covariance& P) const;
+  // Steps of update(): the rows at the prior, the clock re-seeding on a common pseudorange
+  // innovation (true when a clock moved), and the dual-mode gate (counts into the report).
+  std::vector<RowLinearization> linearize_rows(const std::vector<GnssRow>& rows,
+                                               const esikf::State& x,
+                                               const gnss::AntennaKinematics& antenna) const;
+  bool reseed_clocks(const std::vector<GnssRow>& rows, const std::vector<RowLinearization>& prior,
+                     esikf::State& x, esikf::Covariance& P, GnssEpochReport& report) const;
+  std::vector<GnssRow> gate_rows(const std::vector<GnssRow>& rows,
+                                 const std::vector<RowLinearization>& prior,
+                                 const esikf::Covariance& P, FusionMode mode,
+                                 GnssEpochReport& report);
 
   GnssFusionOptions options_;
   Eigen::Vector3d lever_arm_guess_;
