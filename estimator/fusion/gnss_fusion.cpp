@@ -321,7 +321,7 @@ Eigen::Matrix3d GnssFusion::to_enu_rotation(const Eigen::Matrix3d& G_R) const {
 
 // ---- updates --------------------------------------------------------------------------------
 
-void GnssFusion::refine_time_offset(Time now_gnss) {
+void GnssFusion::recalibrate_time_offset() {
   if (!options_.refine_time_offset || livo_speeds_.size() < 2 || gnss_speeds_.size() < 2) return;
   const Time t0 = livo_speeds_.front().t;
   std::vector<SpeedSample> livo, gnss;
@@ -335,7 +335,6 @@ void GnssFusion::refine_time_offset(Time now_gnss) {
   if (!(e.rms_mps < options_.time_refine_ratio * current)) return;
   georeference_->time_offset_s = e.offset_s;
   georeference_->time_calibration = e;
-  (void)now_gnss;
 }
 
 bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
@@ -359,7 +358,7 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   }
   if (last_refine_ && diff_seconds(epoch.t, *last_refine_) < options_.refine_every_s) return false;
   last_refine_ = epoch.t;
-  refine_time_offset(epoch.t);
+  recalibrate_time_offset();
   const AlignmentResult alignment =
       align_to_enu(refine_samples_, prior.gravity, lever_arm_guess_, options_.alignment);
   if (!alignment.ok) return false;

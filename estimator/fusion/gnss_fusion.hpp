@@ -247,7 +247,7 @@ class GnssFusion {
     double speed_mps;
   };
   std::deque<TimedSpeed> livo_speeds_, gnss_speeds_;  // after the georeference
-  void refine_time_offset(Time now_gnss);
+  void recalibrate_time_offset();
   std::optional<Time> last_refine_sample_, last_refine_;
   int refinements_ = 0;
   gnss::LocalToEcef G_to_ecef_;
