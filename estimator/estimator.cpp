@@ -292,7 +292,10 @@ void Estimator::process_ready() {
 
 void Estimator::process_gnss(const GnssEpoch& epoch) {
   propagate_to(gnss_->livo_time(epoch), &motion_);
-  if (!esikf::is_valid(state_) || !covariance_.allFinite()) return;  // the next scan handles it
+  if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
+    drop("gnss: propagation to the epoch failed");  // the next scan re-localises
+    return;
+  }
   const esikf::State predicted = state_;
   fusion::GnssEpochReport report = gnss_->update(
       epoch, last_imu_.gyro, last_degeneracy_.smoothed_position, state_, covariance_,

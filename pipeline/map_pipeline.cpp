@@ -104,7 +104,7 @@ class GnssTable {
     if (!out_) throw Error(path + ": cannot write");
     out_ << "t_gpst_s,t_livo_s,mode,forced_b,lambda_min,applied,satellites,"
             "pr_used,pr_raim,pr_gate,pr_masked,pr_unavailable,dop_used,dop_raim,dop_gate,"
-            "tdcp_used,tdcp_gate,tdcp_slip,east_m,north_m,up_m,refine_ms,update_ms,note\n";
+            "tdcp_used,tdcp_gate,tdcp_slip,east_m,north_m,up_m,refine_ms,update_ms,refined,note\n";
     out_.setf(std::ios::fixed);
   }
   void add(const fusion::GnssEpochReport& r) {
@@ -125,7 +125,8 @@ class GnssTable {
          << ',' << td.slip << ',';
     out_.precision(3);
     out_ << r.antenna_enu.x() << ',' << r.antenna_enu.y() << ',' << r.antenna_enu.z() << ','
-         << r.refine_ms << ',' << r.update_ms << ",\"" << r.note << "\"\n";
+         << r.refine_ms << ',' << r.update_ms << ',' << (r.alignment_refined ? 1 : 0) << ",\""
+         << r.note << "\"\n";
   }
   void close(const std::string& path) {
     out_.close();
@@ -465,6 +466,9 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     }
     js["mode_timeline"] = mode_timeline;
     js["mode_switches"] = summary.mode_switches;
+    js["bootstrap_epochs"] = fusion ? fusion->bootstrap_epochs() : 0;
+    js["init_attempts"] = fusion ? fusion->init_attempts() : 0;
+    js["alignment_refinements"] = fusion ? fusion->refinements() : 0;
     js["epoch_timing"] = timing_json(summarize(gnss_ms));
     js["update_timing"] = timing_json(summarize(gnss_update_ms));
     if (georeferenced) js["georeference"] = georef_json(*fusion->georeference());

@@ -1,5 +1,7 @@
 #include "estimator/fusion/gnss_fusion.hpp"
 
+#include "core/statistics.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -25,38 +27,17 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 size_t type_index(MeasurementType type) { return static_cast<size_t>(type); }
 
+// Speed of the antenna at `lever` on a LIVO sample: what the GNSS Doppler speed measures.
+double antenna_speed(const LivoSample& s, const Eigen::Vector3d& lever) {
+  return (s.v + s.R * s.omega.cross(lever)).norm();
+}
+
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// RMS of GNSS speed minus the interpolated LIVO speed at t - offset, over the GNSS samples
-// inside the LIVO span (infinity when none).
-double speed_misfit_mps(const std::vector<SpeedSample>& livo, const std::vector<SpeedSample>& gnss,
-                        double offset_s) {
-  double sum = 0.0;
-  int n = 0;
-  size_t j = 1;
-  for (const auto& g : gnss) {
-    const double t = g.t_s - offset_s;
-    if (t < livo.front().t_s || t > livo.back().t_s) continue;
-    while (j + 1 < livo.size() && livo[j].t_s < t) ++j;
-    const auto& a = livo[j - 1];
-    const auto& b = livo[j];
-    const double w = b.t_s > a.t_s ? (t - a.t_s) / (b.t_s - a.t_s) : 0.0;
-    const double d = g.speed_mps - ((1.0 - w) * a.speed_mps + w * b.speed_mps);
-    sum += d * d;
-    ++n;
-  }
-  return n ? std::sqrt(sum / n) : std::numeric_limits<double>::infinity();
-}
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
-  return v[mid];
-}
 
 }  // namespace
 
@@ -184,8 +165,7 @@ const rtk::Navigation& GnssFusion::navigation() {
 void GnssFusion::add_livo(const LivoSample& sample) {
   if (georeferenced()) {
     if (!options_.refine_time_offset) return;
-    const Eigen::Vector3d lever = georeference_->alignment.lever_arm;
-    livo_speeds_.push_back({sample.t, (sample.v + sample.R * sample.omega.cross(lever)).norm()});
+    livo_speeds_.push_back({sample.t, antenna_speed(sample, georeference_->alignment.lever_arm)});
     while (diff_seconds(sample.t, livo_speeds_.front().t) > options_.time_window_s + 2.0) {
       livo_speeds_.pop_front();
     }
@@ -236,7 +216,8 @@ bool GnssFusion::add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector
     b.antenna_enu = enu_->from_ecef(f.position_ecef);
     b.covariance = R * f.position_covariance * R.transpose();
     // The epoch's own Doppler velocity, not the filter's: a constant-velocity filter lags
-    // behind accelerations, which DTW would read as a time offset (56 ms on the urban drive).
+    // behind accelerations, which DTW would read as a time offset. (Urban's early 58 ms error
+    // was the odometry's start-up lag instead, which the later re-calibration removes.)
     b.has_speed = f.spp.has_velocity;
     b.speed_mps = f.spp.velocity_ecef.norm();
     bootstrap_.push_back(b);
@@ -260,8 +241,7 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   const Time t0 = livo_.front().t;
   std::vector<SpeedSample> livo_speed, gnss_speed;
   for (const auto& s : livo_) {
-    const Eigen::Vector3d v = s.v + s.R * s.omega.cross(lever_arm_guess_);
-    livo_speed.push_back({diff_seconds(s.t, t0), v.norm()});
+    livo_speed.push_back({diff_seconds(s.t, t0), antenna_speed(s, lever_arm_guess_)});
   }
   for (const auto& b : bootstrap_) {
     if (b.has_speed) gnss_speed.push_back({diff_seconds(b.t_gnss, t0), b.speed_mps});

@@ -148,8 +148,6 @@ class GnssFusion {
              double default_mode_threshold);
   ~GnssFusion();
 
-  const GnssFusionOptions& options() const { return options_; }
-
   // Navigation data, in any order; later records of a satellite are added to its set.
   void add_ephemeris(const rtk::KeplerEphemeris& ephemeris);
   void add_glonass_ephemeris(const rtk::GlonassEphemeris& ephemeris);

@@ -1,5 +1,7 @@
 #include "estimator/fusion/time_calibration.hpp"
 
+#include "core/statistics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -126,12 +128,6 @@ std::vector<double> dtw_path_offsets(const std::vector<double>& grid, double t0,
   return offsets;
 }
 
-double median(std::vector<double> v) {
-  const auto mid = v.begin() + static_cast<long>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  if (v.size() % 2 == 1) return *mid;
-  return 0.5 * (*mid + *std::max_element(v.begin(), mid));
-}
 
 }  // namespace
 
@@ -238,6 +234,12 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
     e.ok = true;
   }
   return e;
+}
+
+double speed_misfit_mps(const std::vector<SpeedSample>& livo, const std::vector<SpeedSample>& gnss,
+                        double offset_s) {
+  if (livo.empty()) return kInf;
+  return std::sqrt(misfit(livo, gnss, offset_s).mse);
 }
 
 }  // namespace livgo::fusion

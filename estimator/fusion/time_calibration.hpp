@@ -45,4 +45,9 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
                                         const std::vector<SpeedSample>& gnss,
                                         const TimeCalibrationOptions& options);
 
+// RMS of GNSS speed minus the interpolated LIVO speed at t - offset_s, over the GNSS samples
+// inside the LIVO span (the refinement's objective); infinity when none is inside.
+double speed_misfit_mps(const std::vector<SpeedSample>& livo, const std::vector<SpeedSample>& gnss,
+                        double offset_s);
+
 }  // namespace livgo::fusion

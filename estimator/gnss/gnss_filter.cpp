@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/statistics.hpp"
 #include "core/geodesy/enu_frame.hpp"
 #include "core/rtklib/atmosphere.hpp"
 #include "core/rtklib/navigation.hpp"
@@ -22,15 +23,6 @@ static_assert(kAnchorSize == 7, "anchor: position and one clock per ClockSystem"
 
 size_t type_index(MeasurementType type) { return static_cast<size_t>(type); }
 
-double median(std::vector<double> values) {
-  const size_t n = values.size();
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n / 2),
-                   values.end());
-  const double upper = values[n / 2];
-  if (n % 2) return upper;
-  return 0.5 * (upper + *std::max_element(values.begin(),
-                                          values.begin() + static_cast<std::ptrdiff_t>(n / 2)));
-}
 
 // The anchor block [position, clocks] of an 11-state matrix's columns.
 AnchorCross anchor_columns(const FilterMatrix& M) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "core/statistics.hpp"
 #include "core/error.hpp"
 
 namespace livgo::gnss {
@@ -52,13 +53,6 @@ double chi_square_pdf(double x, int dof) {
   return std::exp((k - 1.0) * std::log(x) - 0.5 * x - k * std::log(2.0) - std::lgamma(k));
 }
 
-double median(std::vector<double> values) {
-  const size_t n = values.size();
-  std::nth_element(values.begin(), values.begin() + n / 2, values.end());
-  const double upper = values[n / 2];
-  if (n % 2) return upper;
-  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + n / 2));
-}
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,18 @@ fs::path scratch(const std::string& name) {
 
 pipeline::MapOptions options_for(const std::string& log_dir) {
   return pipeline::load_map_options(log_dir + "/livgo.yaml");
+}
+
+// `livgo map` on the 20 s campus log into `out` (optionally its first `duration_s`).
+pipeline::MapSummary map_campus_log(const pipeline::MapOptions& options, const fs::path& out,
+                                    std::optional<double> duration_s = std::nullopt) {
+  pipeline::MapRequest request;
+  request.bag_path = test::lio_log_dir() + "/log.bag";
+  request.output_dir = out.string();
+  request.max_duration_s = duration_s;
+  Progress progress;
+  CancelToken cancel;
+  return pipeline::run_map(request, options, progress, cancel);
 }
 
 TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
@@ -70,12 +83,7 @@ TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
   auto options = options_for(log);
   options.estimator.gnss.enable = true;
   const fs::path out = scratch("gnss_fusion");
-  pipeline::MapRequest request;
-  request.bag_path = log + "/log.bag";
-  request.output_dir = out.string();
-  Progress progress;
-  CancelToken cancel;
-  const auto summary = pipeline::run_map(request, options, progress, cancel);
+  const auto summary = map_campus_log(options, out);
   ASSERT_TRUE(summary.georeferenced) << summary.gnss_status;
   EXPECT_GT(summary.gnss_epochs_fused, 20u);
   for (const char* f : {"trajectory_enu.tum", "trajectory.kml", "trajectory.geojson",
@@ -116,13 +124,7 @@ TEST(MapPipeline, GnssWithoutGnssDataRunsAsLio) {
   options.estimator.gnss.enable = true;
   options.estimator.rig.topics.gnss_meas = "/no/such/topic";
   const fs::path out = scratch("gnss_missing");
-  pipeline::MapRequest request;
-  request.bag_path = log + "/log.bag";
-  request.output_dir = out.string();
-  request.max_duration_s = 4.0;
-  Progress progress;
-  CancelToken cancel;
-  const auto summary = pipeline::run_map(request, options, progress, cancel);
+  const auto summary = map_campus_log(options, out, 4.0);
   EXPECT_FALSE(summary.georeferenced);
   EXPECT_NE(summary.gnss_status.find("/no/such/topic"), std::string::npos) << summary.gnss_status;
   EXPECT_TRUE(fs::exists(out / "trajectory_local.tum"));
@@ -192,13 +194,7 @@ TEST(MapPipeline, GnssThatNeverPassesLeavesAReason) {
   const auto options = pipeline::load_map_options(
       log + "/livgo.yaml", {"gnss.enable=true", "gnss.spp.mask.min_cn0_dbhz=99"});
   const fs::path out = scratch("gnss_never");
-  pipeline::MapRequest request;
-  request.bag_path = log + "/log.bag";
-  request.output_dir = out.string();
-  request.max_duration_s = 6.0;
-  Progress progress;
-  CancelToken cancel;
-  const auto summary = pipeline::run_map(request, options, progress, cancel);
+  const auto summary = map_campus_log(options, out, 6.0);
   EXPECT_FALSE(summary.georeferenced);
   const auto stats = nlohmann::json::parse(std::ifstream(out / "stats.json"));
   const std::string status = stats["gnss"]["status"].get<std::string>();
