@@ -38,6 +38,7 @@ add_subdirectory(estimator)
 add_subdirectory(pipeline)
 add_subdirectory(sim)
 add_subdirectory(eval)
+add_subdirectory(server)
 add_subdirectory(app)
 
 if(LIVGO_BUILD_TESTS)

@@ -9,10 +9,14 @@ add_library(livgo_cli STATIC cli.cpp config_command.cpp program_options.cpp
             ${PROJECT_SOURCE_DIR}/eval/cli/eval_suite_command.cpp
             ${PROJECT_SOURCE_DIR}/ingest/cli/inspect_command.cpp
             ${PROJECT_SOURCE_DIR}/pipeline/cli/map_command.cpp
-            ${PROJECT_SOURCE_DIR}/pipeline/cli/lidar_register_command.cpp)
+            ${PROJECT_SOURCE_DIR}/pipeline/cli/lidar_register_command.cpp
+            ${PROJECT_SOURCE_DIR}/server/cli/serve_command.cpp)
 target_include_directories(livgo_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(livgo_cli PRIVATE livgo_warnings PUBLIC livgo_core livgo_rtklib livgo_ingest livgo_sim livgo_eval livgo_eval_suite livgo_pipeline livgo_gnss CLI11::CLI11)
+target_link_libraries(livgo_cli PRIVATE livgo_warnings PUBLIC livgo_core livgo_rtklib livgo_ingest livgo_sim livgo_eval livgo_eval_suite livgo_pipeline livgo_gnss livgo_server CLI11::CLI11)
 
+# The service's defaults: the web UI built into the build tree, presets from the source tree.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/server/cli/serve_command.cpp PROPERTIES COMPILE_DEFINITIONS
+  "LIVGO_VERSION=\"${PROJECT_VERSION}\";LIVGO_DEFAULT_WEB_DIR=\"${CMAKE_BINARY_DIR}/web\";LIVGO_DEFAULT_CONFIG_DIR=\"${PROJECT_SOURCE_DIR}/config\"")
 add_executable(livgo main.cpp)
 target_link_libraries(livgo PRIVATE livgo_cli livgo_warnings)
 target_compile_definitions(livgo PRIVATE LIVGO_VERSION="${PROJECT_VERSION}")

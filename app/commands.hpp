@@ -25,6 +25,9 @@ void register_simulate_command(CLI::App& app);
 void register_map_command(CLI::App& app);
 void register_lidar_command(CLI::App& app);
 
+// server: `livgo serve`
+void register_serve_command(CLI::App& app);
+
 // eval
 void register_eval_command(CLI::App& app);
 void register_eval_suite_command(CLI::App& app);  // after register_eval_command

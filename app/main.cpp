@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   livgo::cli::register_lidar_command(app);
   livgo::cli::register_eval_command(app);
   livgo::cli::register_eval_suite_command(app);
+  livgo::cli::register_serve_command(app);
 
   try {
     app.parse(argc, argv);

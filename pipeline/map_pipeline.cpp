@@ -12,6 +12,7 @@
 #include "core/rtklib/navigation.hpp"
 #include "ingest/rinex_source.hpp"
 #include "ingest/rosbag_source.hpp"
+#include "ingest/ubx_source.hpp"
 #include "pipeline/map_accumulator.hpp"
 #include "pipeline/point_cloud_io.hpp"
 #include "pipeline/trajectory_export.hpp"
@@ -208,7 +209,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
                                                role + "); the bag has: " + available);
       }
     }
-    if (use_gnss && request.obs_paths.empty() && !types.count(topics.gnss_meas)) {
+    if (use_gnss && request.obs_paths.empty() && request.ubx_paths.empty() &&
+        !types.count(topics.gnss_meas)) {
       spdlog::warn("{}: no GNSS topic '{}' (rig.topics.gnss_meas) and no --obs file: running as LIO",
                    request.bag_path, topics.gnss_meas);
     }
@@ -219,6 +221,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     for (const auto& obs : request.obs_paths) {
       stream.add(std::make_unique<ingest::RinexObsSource>(obs, navigation ? &*navigation : nullptr));
     }
+    for (const auto& ubx : request.ubx_paths) stream.add(std::make_unique<ingest::UbxSource>(ubx));
   }
   StagedFolder folder(request.output_dir, request.replace_existing);
 
@@ -236,7 +239,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   nlohmann::json mode_timeline = nlohmann::json::array();
   std::array<gnss::MeasurementCounts, 3> gnss_counts;
   fusion::FusionMode last_mode = fusion::FusionMode::none;
-  const bool rinex_gnss = !request.obs_paths.empty();
+  const bool rinex_gnss = !request.obs_paths.empty() || !request.ubx_paths.empty();
   size_t gnss_epochs_read = 0;
   std::vector<double> gnss_ms, gnss_update_ms;
   MapAccumulator map(options.output.voxel_m, static_cast<size_t>(std::max(0LL, options.output.max_points)));
@@ -321,7 +324,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     } else if (!use_gnss) {
       continue;
     } else if (auto* epoch = std::get_if<GnssEpoch>(&msg->data)) {
-      // With RINEX observation files the bag's GNSS topic is not used (one receiver).
+      // With RINEX or UBX files the bag's GNSS topic is not used (one receiver).
       if (rinex_gnss && msg->source == 0) continue;  // source 0: the bag
       ++gnss_epochs_read;
       estimator.feed_gnss(*epoch);
@@ -370,7 +373,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     if (georeferenced) {
       summary.gnss_status = "georeferenced";
     } else if (gnss_epochs_read == 0) {
-      summary.gnss_status = rinex_gnss ? "the RINEX observation files hold no epoch in the log's span"
+      summary.gnss_status = rinex_gnss ? "the RINEX/UBX files hold no GNSS epoch in the log's span"
                                        : "no GNSS epoch on topic '" +
                                              options.estimator.rig.topics.gnss_meas +
                                              "' and no --obs file: ran as LIO";

@@ -59,6 +59,9 @@ struct MapRequest {
   // not read. Navigation files replace the bag's broadcast ephemerides.
   std::vector<std::string> obs_paths;
   std::vector<std::string> nav_paths;
+  // Raw u-blox logs (RXM-RAWX + RXM-SFRBX): observations and the ephemerides they carry; like
+  // RINEX observation files they replace the bag's GNSS topics.
+  std::vector<std::string> ubx_paths;
   std::string output_dir;
   bool replace_existing = false;
   std::optional<double> max_duration_s;  // process only this much log time

@@ -24,6 +24,9 @@ packages=(
   libpcl-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # the service: HTTP, job archive; the web UI's browser test (Chromium driven by
+  # playwright-core from npm, see scripts/vendor_web.sh) and the load benchmark
+  libcpp-httplib-dev libsqlite3-dev libzip-dev chromium wrk curl
   # plotting (eval) via Debian's python
   python3 python3-numpy python3-matplotlib
 )
@@ -59,6 +62,15 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 else
   echo "setup.sh: all ${#packages[@]} packages present"
+fi
+
+# Node.js + npm for the web UI's vendored three.js and its browser test: the machine image may
+# bring its own Node.js (whose npm is built in), which Debian's npm package would conflict with,
+# so Debian's are installed only when there is no node at all.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  echo "setup.sh: installing nodejs npm"
+  apt_update_if_needed
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -q --no-install-recommends nodejs npm
 fi
 
 # rtklib.h: Debian ships libRTKLib.so without its header. Take src/rtklib.h from the Debian

@@ -18,7 +18,7 @@ namespace {
 struct MapArgs {
   ConfigArgs config;
   std::string bag;
-  std::vector<std::string> obs, nav;
+  std::vector<std::string> obs, nav, ubx;
   std::string output;
   double duration = 0.0;
   bool force = false;
@@ -35,6 +35,8 @@ void register_map_command(CLI::App& app) {
                   "RINEX observation file(s) of the GNSS receiver (instead of the bag's topic)");
   cmd->add_option("--nav", args->nav,
                   "RINEX navigation file(s) (instead of the bag's broadcast ephemerides)");
+  cmd->add_option("--ubx", args->ubx,
+                  "raw u-blox log(s), RXM-RAWX + RXM-SFRBX (instead of the bag's GNSS topic)");
   cmd->add_option("-o,--output", args->output,
                   "output folder (created; must not exist unless --force)")
       ->required();
@@ -46,6 +48,7 @@ void register_map_command(CLI::App& app) {
     request.bag_path = args->bag;
     request.obs_paths = args->obs;
     request.nav_paths = args->nav;
+    request.ubx_paths = args->ubx;
     request.output_dir = args->output;
     request.replace_existing = args->force;
     if (args->duration > 0) request.max_duration_s = args->duration;
