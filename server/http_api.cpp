@@ -21,6 +21,8 @@ namespace {
 
 constexpr const char* kJobPath = R"(/api/v1/jobs/([0-9a-f]{16}))";
 constexpr size_t kMaxFieldBytes = 64 * 1024;
+// Multipart framing and text fields on top of the files' bytes.
+constexpr unsigned long long kMultipartSlack = 1ULL << 20;
 
 void send_json(Response& res, int status, const nlohmann::json& body) {
   res.status = status;
@@ -47,6 +49,22 @@ std::string status_text(int status) {
     case 414: return "URI too long";
     case 416: return "range not satisfiable";
     default: return "HTTP " + std::to_string(status);
+  }
+}
+
+// Refuses an upload before storing any of it. A modest body (`unread` bytes) is read and dropped
+// so that a client which sends the whole body before reading the reply still sees the answer; a
+// large one closes the connection instead of reading gigabytes.
+void refuse_upload(const httplib::ContentReader& read, bool multipart, unsigned long long unread,
+                   Response& res, int status, const std::string& message) {
+  constexpr unsigned long long kDrainLimit = 64ULL << 20;
+  if (unread > kDrainLimit) return send_error_closing(res, status, message);
+  const auto drop = [](const char*, size_t) { return true; };
+  const bool drained = multipart ? read([](const httplib::MultipartFormData&) { return true; }, drop) : read(drop);
+  if (drained) {
+    send_error(res, status, message);
+  } else {
+    send_error_closing(res, status, message);
   }
 }
 
@@ -190,6 +208,15 @@ class Routes {
       send_error(res, 500, "internal error");
     });
 
+    // curl and others ask before sending a large body: refuse an oversized one without it.
+    s.set_expect_100_continue_handler([this](const Request& req, Response& res) {
+      if (req.get_header_value<uint64_t>("Content-Length") > c_.options.max_upload_bytes + kMultipartSlack) {
+        send_error(res, 413, "upload larger than the limit of " + std::to_string(c_.options.max_upload_bytes) + " bytes");
+        return 413;
+      }
+      return 100;
+    });
+
     s.Get("/api/v1/health", [](const Request&, Response& res) { send_json(res, 200, {{"status", "ok"}}); });
     s.Get("/api/v1/info", [this](const Request&, Response& res) { info(res); });
     s.Get("/metrics", [this](const Request&, Response& res) { metrics(res); });
@@ -308,9 +335,10 @@ class Routes {
       return send_error_closing(res, 415, "expected multipart/form-data (fields files, config, preset, set, name)");
     }
     const auto limit = c_.options.max_upload_bytes;
-    if (req.has_header("Content-Length") &&
-        req.get_header_value<uint64_t>("Content-Length") > limit + kMaxFieldBytes * 16) {
-      return send_error_closing(res, 413, "upload larger than the limit of " + std::to_string(limit) + " bytes");
+    const unsigned long long declared = req.get_header_value<uint64_t>("Content-Length");
+    if (declared > limit + kMultipartSlack) {
+      return refuse_upload(read, true, declared - limit, res, 413,
+                           "upload larger than the limit of " + std::to_string(limit) + " bytes");
     }
     const std::string staging = c_.options.data_dir + "/incoming/" + random_hex(16);
     std::error_code ec;
@@ -370,34 +398,45 @@ class Routes {
   // PUT /jobs/ID/files/NAME?offset=N: raw bytes appended at N (the size already received, which
   // GET .../files tells); an interrupted part keeps what arrived, so the client resumes there.
   void put_file(const Request& req, Response& res, const httplib::ContentReader& read) {
+    const unsigned long long declared = req.get_header_value<uint64_t>("Content-Length");
+    const auto refuse = [&](int status, const std::string& message) {
+      refuse_upload(read, false, declared, res, status, message);
+    };
     const auto job = c_.store.get(req.matches[1]);
-    if (!job) return send_error_closing(res, 404, "no job " + std::string(req.matches[1]));
+    if (!job) return refuse(404, "no job " + std::string(req.matches[1]));
     if (job->state != JobState::uploading) {
-      return send_error_closing(res, 409, "job " + job->id + " is " + std::string(state_name(job->state)) +
+      return refuse(409, "job " + job->id + " is " + std::string(state_name(job->state)) +
                                               ": files can only be added before commit");
     }
     const auto name = sanitize_file_name(req.matches[2]);
     if (!name) {
-      return send_error_closing(res, 400, "file name '" + std::string(req.matches[2]) +
+      return refuse(400, "file name '" + std::string(req.matches[2]) +
                                               "' refused: use 1-128 letters, digits, '.', '-', '_' or '+'");
     }
     std::vector<InputFile> files = job->request.files;
     auto it = std::find_if(files.begin(), files.end(), [&](const InputFile& f) { return f.name == *name; });
     if (it == files.end()) it = files.insert(files.end(), InputFile{*name, 0});
-    const unsigned long long offset = req.has_param("offset") ? std::stoull(req.get_param_value("offset")) : 0;
+    unsigned long long offset = 0;
+    if (req.has_param("offset")) {
+      const std::string text = req.get_param_value("offset");
+      char* end = nullptr;
+      offset = std::strtoull(text.c_str(), &end, 10);
+      if (text.empty() || *end != '\0' || text[0] == '-') return refuse(400, "offset: expected a byte count");
+    }
     const JobPaths paths(c_.options.data_dir, job->id);
     const std::string path = paths.inputs + "/" + *name;
     std::error_code ec;
     const unsigned long long on_disk = fs::exists(path, ec) ? fs::file_size(path, ec) : 0;
     if (offset != on_disk) {
-      return send_error_closing(res, 409, "offset " + std::to_string(offset) + " but " + std::to_string(on_disk) +
+      return refuse(409, "offset " + std::to_string(offset) + " but " + std::to_string(on_disk) +
                                               " bytes of " + *name + " are stored: resume at that offset");
     }
     unsigned long long total = 0;
     for (const auto& f : files) total += f.name == *name ? 0 : f.size;
     const auto limit = c_.options.max_upload_bytes;
-    if (req.has_header("Content-Length") && total + offset + req.get_header_value<uint64_t>("Content-Length") > limit) {
-      return send_error_closing(res, 413, "upload larger than the limit of " + std::to_string(limit) + " bytes");
+    if (total + offset + declared > limit) {
+      return refuse_upload(read, false, total + offset + declared - limit, res, 413,
+                           "upload larger than the limit of " + std::to_string(limit) + " bytes");
     }
     std::ofstream out(path, std::ios::binary | std::ios::app);
     unsigned long long received = 0;
