@@ -19,6 +19,7 @@ configure: setup $(BUILD)/CMakeCache.txt
 
 build: configure
 	$(CMAKE_ENV) cmake --build $(BUILD) -j$(JOBS)
+	@bash scripts/vendor_web.sh $(BUILD)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)

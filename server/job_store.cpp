@@ -187,7 +187,10 @@ void JobStore::finish(const std::string& id, JobState state, const std::string& 
   job.error = error;
   job.summary_json = summary_json;
   job.finished_at = now;
-  if (state == JobState::completed) job.progress = 100.0;
+  if (state == JobState::completed) {
+    job.progress = 100.0;
+    job.stage = "done";
+  }
   write(job);
 }
 
