@@ -141,6 +141,15 @@ if [ "${LIVGO_BENCH_LONG:-0}" = 1 ]; then
   rm -rf "$out/map_campus_600s"
 fi
 
+# The service under load (loopback only, bounded): 50 pollers for 30 s while jobs map, 2 GiB
+# uploads. Uses a 20 s campus log, made once.
+server_log="$build/bench-data/campus_20s"
+if [ ! -f "$server_log/log.bag" ]; then
+  "$livgo" --log-level warn simulate --scenario campus --duration 20 --seed 3 --force -o "$server_log"
+fi
+echo "== livgo serve under load"
+bash "$(dirname "$0")/../bench/server/load.sh" "$build" "$server_log" "$out/server_load.json"
+
 # One file with everything, kept in the repository's bench/ folder for the README's table.
 /usr/bin/python3 - "$out" "$(dirname "$0")/../bench/results.json" "$machine" <<'PY'
 import json, os, sys, datetime

@@ -161,6 +161,8 @@ class MultipartUpload {
     return false;
   }
   bool open(const std::string& path, unsigned long long* size) {
+    // httplib hands over 4 KiB pieces; a large buffer turns them into few writes.
+    out_.rdbuf()->pubsetbuf(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
     out_.open(path, std::ios::binary | std::ios::trunc);
     current_size_ = size;
     if (!out_) return refuse(500, "cannot store the upload");
@@ -175,6 +177,7 @@ class MultipartUpload {
   std::string inputs_dir_, config_path_;
   unsigned long long limit_;
   bool allow_data_files_;
+  std::vector<char> buffer_ = std::vector<char>(1 << 20);
   std::ofstream out_;
   unsigned long long* current_size_ = nullptr;
   unsigned long long config_bytes_ = 0;

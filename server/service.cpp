@@ -31,6 +31,9 @@ struct Service::Impl {
         pool(store, runner, options.workers),
         context{options, store, pool, presets, metrics, [this](const std::string& id) { return remove_job(id); }, {}} {
     server.new_task_queue = [n = options.http_threads] { return new httplib::ThreadPool(n); };
+    // Small JSON replies go out in two writes (headers, body): without NODELAY, Nagle and the
+    // client's delayed ACK hold the second for 40 ms.
+    server.set_tcp_nodelay(true);
     server.set_keep_alive_max_count(1000);
     server.set_keep_alive_timeout(10);
     server.set_read_timeout(60);
