@@ -260,6 +260,12 @@ class Routes {
 
  private:
   httplib::Server::HandlerResponse authorize(const Request& req, Response& res) {
+    // A request with neither Content-Length nor Transfer-Encoding has no body (RFC 9112 6.3),
+    // but httplib 0.11 reads a POST/PUT/DELETE body until the client closes: `curl -X POST URL`
+    // would hang. Saying so explicitly makes httplib read nothing.
+    if (!req.has_header("Content-Length") && !req.has_header("Transfer-Encoding")) {
+      const_cast<Request&>(req).set_header("Content-Length", "0");
+    }
     const bool protected_path = req.path.rfind("/api/", 0) == 0 || req.path == "/metrics";
     if (c_.options.token.empty() || !protected_path) return httplib::Server::HandlerResponse::Unhandled;
     std::string presented;

@@ -55,13 +55,26 @@ nlohmann::json to_json(const JobRequest& request) {
 }
 
 JobRequest request_from_json(const nlohmann::json& j) {
+  // A damaged row must not stop the server: entries of the wrong type are skipped.
   JobRequest r;
-  for (const auto& f : j.value("files", nlohmann::json::array())) {
-    r.files.push_back({f.value("name", ""), f.value("size", 0ULL)});
+  if (!j.is_object()) return r;
+  const auto files = j.find("files");
+  if (files != j.end() && files->is_array()) {
+    for (const auto& f : *files) {
+      if (!f.is_object() || !f.contains("name") || !f["name"].is_string()) continue;
+      const auto size = f.find("size");
+      r.files.push_back({f["name"].get<std::string>(),
+                         size != f.end() && size->is_number_unsigned() ? size->get<unsigned long long>() : 0ULL});
+    }
   }
-  r.has_config = j.value("has_config", false);
-  r.preset = j.value("preset", "");
-  r.overrides = j.value("overrides", std::vector<std::string>{});
+  if (j.contains("has_config") && j["has_config"].is_boolean()) r.has_config = j["has_config"];
+  if (j.contains("preset") && j["preset"].is_string()) r.preset = j["preset"];
+  const auto overrides = j.find("overrides");
+  if (overrides != j.end() && overrides->is_array()) {
+    for (const auto& o : *overrides) {
+      if (o.is_string()) r.overrides.push_back(o);
+    }
+  }
   return r;
 }
 

@@ -352,6 +352,11 @@ TEST(Server, MalformedBagFailsTheJobWithAClearMessageAndTheServerKeepsServing) {
   EXPECT_NE(job3["error"].get<std::string>().find("no_such_key"), std::string::npos) << job3.dump();
   EXPECT_EQ(json_of(c.Get("/api/v1/health"))["status"], "ok");
   EXPECT_EQ(c.Get("/api/v1/jobs")->status, 200);
+  // `curl -X POST URL` sends no Content-Length: the request has no body and is answered at once
+  // (httplib alone would wait for one until the client closes).
+  const auto reply = test::raw_request(server.port(), "POST /api/v1/jobs/" + id + "/cancel HTTP/1.1\r\n"
+                                                      "Host: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  EXPECT_NE(reply.find("HTTP/1.1 409"), std::string::npos) << reply;
 }
 
 TEST(Server, ResumableUploadInitPutResumeCommit) {
