@@ -359,6 +359,30 @@ TEST(Server, MalformedBagFailsTheJobWithAClearMessageAndTheServerKeepsServing) {
   EXPECT_NE(reply.find("HTTP/1.1 409"), std::string::npos) << reply;
 }
 
+TEST(Server, FinishedJobsAreRemovedAfterTheRetention) {
+  const std::string data = scratch("retention");
+  std::string id;
+  {
+    ServerProcess server(data, {"--retention-hours", "0.0001"});  // 0.36 s
+    ASSERT_TRUE(server.ok()) << server.log();
+    auto c = server.client();
+    id = submit(c, {{"files", "hello", "notes.txt", ""}});
+    ASSERT_FALSE(id.empty());
+    EXPECT_EQ(poll(c, id, 60, finished)["status"]["name"], "failed");
+    EXPECT_TRUE(fs::exists(data + "/jobs/" + id));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ServerProcess server(data, {"--retention-hours", "0.0001"});  // the janitor runs at start
+  ASSERT_TRUE(server.ok()) << server.log();
+  auto c = server.client();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (c.Get("/api/v1/jobs/" + id)->status != 404 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  EXPECT_EQ(c.Get("/api/v1/jobs/" + id)->status, 404);
+  EXPECT_FALSE(fs::exists(data + "/jobs/" + id));
+}
+
 TEST(Server, ResumableUploadInitPutResumeCommit) {
   REQUIRE_LOG();
   const std::string data = scratch("resumable");
