@@ -19,7 +19,7 @@ uint64_t voxel_key(const Eigen::Vector3f& p, double voxel) {
 }  // namespace
 
 void MapAccumulator::add(const std::vector<Eigen::Vector3f>& points,
-                         const std::vector<float>& intensities) {
+                         const std::vector<float>& intensities, double gps_time) {
   for (size_t i = 0; i < points.size() && !full(); ++i) {
     if (!points[i].allFinite()) continue;
     if (voxel_m_ > 0.0) {
@@ -27,6 +27,7 @@ void MapAccumulator::add(const std::vector<Eigen::Vector3f>& points,
     }
     points_.push_back(points[i]);
     intensities_.push_back(i < intensities.size() ? intensities[i] : 0.f);
+    times_.push_back(gps_time);
   }
 }
 

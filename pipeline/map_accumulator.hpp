@@ -12,9 +12,12 @@ namespace livgo::pipeline {
 class MapAccumulator {
  public:
   MapAccumulator(double voxel_m, size_t max_points);
-  void add(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& intensities);
+  // `gps_time`: the frame's scan end (its points are undistorted to it), LIVO GPS seconds.
+  void add(const std::vector<Eigen::Vector3f>& points, const std::vector<float>& intensities,
+           double gps_time);
   const std::vector<Eigen::Vector3f>& points() const { return points_; }
   const std::vector<float>& intensities() const { return intensities_; }
+  const std::vector<double>& times() const { return times_; }
   bool full() const { return points_.size() >= max_points_; }
 
  private:
@@ -23,6 +26,7 @@ class MapAccumulator {
   std::unordered_set<uint64_t> occupied_;
   std::vector<Eigen::Vector3f> points_;
   std::vector<float> intensities_;
+  std::vector<double> times_;
 };
 
 }  // namespace livgo::pipeline

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "core/logging.hpp"
 #include "core/staged_folder.hpp"
 #include "eval/tum_io.hpp"
 #include "core/rtklib/navigation.hpp"
@@ -224,6 +225,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     for (const auto& ubx : request.ubx_paths) stream.add(std::make_unique<ingest::UbxSource>(ubx));
   }
   StagedFolder folder(request.output_dir, request.replace_existing);
+  const ThreadLogFile run_log(folder.file("run.log"));
 
   MapSummary summary;
   if (options.estimator.visual.enable) {
@@ -254,15 +256,16 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     while (estimator.pop_result(r)) {
       frames.add(r);
       ++summary.frames;
+      if (request.on_frame) request.on_frame(summary.frames);
       switch (r.status) {
         case FrameStatus::ok:
         case FrameStatus::first_frame:
           ++summary.frames_ok;
-          map.add(r.points_world, r.intensities);
+          map.add(r.points_world, r.intensities, r.t.seconds());
           break;
         case FrameStatus::imu_only:
           ++summary.frames_imu_only;
-          map.add(r.points_world, r.intensities);
+          map.add(r.points_world, r.intensities, r.t.seconds());
           break;
         case FrameStatus::skipped:
           ++summary.frames_skipped;
@@ -311,7 +314,11 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   progress.begin_stage("mapping", 0.0, 0.95);
   size_t count = 0, imu_count = 0, scan_count = 0;
   while (auto msg = stream.next()) {
-    if ((++count & 0x3FF) == 0) cancel.throw_if_cancelled();
+    if ((++count & 0x3FF) == 0 && cancel.cancelled()) {
+      if (!request.keep_partial_on_cancel) throw Cancelled();
+      summary.interrupted = true;
+      break;
+    }
     if (!first_t) first_t = msg->t;
     if (request.max_duration_s && diff_seconds(msg->t, *first_t) > *request.max_duration_s) break;
     last_t = msg->t;
@@ -345,7 +352,16 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   }
   estimator.finish();
   drain();
-  cancel.throw_if_cancelled();
+  if (cancel.cancelled()) {
+    if (!request.keep_partial_on_cancel || trajectory.poses.empty()) throw Cancelled();
+    summary.interrupted = true;
+  }
+  if (summary.interrupted) {
+    summary.events.push_back("interrupted (cancel) after " +
+                             std::to_string(first_t && last_t ? diff_seconds(*last_t, *first_t) : 0.0) +
+                             " s of log: the outputs cover that part");
+    spdlog::warn("{}", summary.events.back());
+  }
   // Nothing to map: say which input is missing instead of writing empty files.
   const auto& topics = options.estimator.rig.topics;
   if (scan_count == 0) {
@@ -410,9 +426,12 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     for (const auto& q : map.points()) {
       enu_points.push_back(fusion->to_enu(q.cast<double>()).cast<float>());
     }
-    write_ply(folder.file("map.ply"), enu_points, map.intensities());
+    // GPS time as in trajectory_enu.tum: the estimated LIVO-to-GNSS offset removed.
+    std::vector<double> gps_times = map.times();
+    for (auto& t : gps_times) t += g.time_offset_s;
+    write_ply(folder.file("map.ply"), enu_points, map.intensities(), gps_times);
   } else {
-    write_ply(folder.file("map.ply"), map.points(), map.intensities());
+    write_ply(folder.file("map.ply"), map.points(), map.intensities(), map.times());
   }
   if (!request.config_yaml.empty()) {
     std::ofstream yaml(folder.file("livgo.yaml"));
@@ -431,6 +450,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
                      {"imu_only", summary.frames_imu_only},
                      {"skipped", summary.frames_skipped}};
   stats["log_seconds"] = summary.log_seconds;
+  stats["interrupted"] = summary.interrupted;
   stats["path_length_m"] = summary.path_length_m;
   stats["map_points"] = summary.map_points;
   stats["frame_timing"] = timing_json(summary.frame_timing);

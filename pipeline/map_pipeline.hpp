@@ -16,6 +16,8 @@
 //   frames.csv            per frame: time, status, degeneracy, point counts, timings
 //   stats.json            summary: frames by status, timings, drops, events, sources, GNSS
 //   livgo.yaml            the effective configuration of the run
+//   run.log               the run's log lines
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +68,11 @@ struct MapRequest {
   bool replace_existing = false;
   std::optional<double> max_duration_s;  // process only this much log time
   std::string config_yaml;               // echoed into the output as livgo.yaml
+  // A cancel ends the run early but still writes what was mapped up to then (stats.json says
+  // "interrupted"): Ctrl-C in the CLI. Off for the server, where a canceled job has no products.
+  bool keep_partial_on_cancel = false;
+  // Called after each LiDAR frame with the number of frames so far (progress displays).
+  std::function<void(size_t frames)> on_frame;
 };
 
 struct TimingSummary {
@@ -89,6 +96,7 @@ struct MapSummary {
   std::string gnss_status;  // why not georeferenced, or "georeferenced"
   size_t gnss_epochs_fused = 0;
   size_t mode_switches = 0;
+  bool interrupted = false;  // cancelled with keep_partial_on_cancel: outputs cover part of the log
 };
 
 MapSummary run_map(const MapRequest& request, MapOptions options, Progress& progress,

@@ -5,6 +5,7 @@
 #include <pcl/point_types.h>
 
 #include <filesystem>
+#include <cstring>
 #include <fstream>
 
 #include "core/error.hpp"
@@ -56,27 +57,52 @@ std::vector<Eigen::Vector3d> read_point_cloud(const std::string& path) {
 }
 
 void write_ply(const std::string& path, const std::vector<Eigen::Vector3f>& points,
-               const std::vector<float>& intensities) {
+               const std::vector<float>& intensities, const std::vector<double>& gps_times) {
+  const bool timed = !gps_times.empty();
   if (points.empty()) {
     // PCL refuses to write an empty cloud; an empty map is still a valid (empty) PLY.
     std::ofstream out(path, std::ios::binary);
     out << "ply\nformat binary_little_endian 1.0\nelement vertex 0\nproperty float x\n"
-           "property float y\nproperty float z\nproperty float intensity\nend_header\n";
+           "property float y\nproperty float z\nproperty float intensity\n"
+        << (timed ? "property double gps_time\n" : "") << "end_header\n";
     if (!out) throw Error(path + ": cannot write PLY");
     return;
   }
-  pcl::PointCloud<pcl::PointXYZI> cloud;
-  cloud.resize(points.size());
-  for (size_t i = 0; i < points.size(); ++i) {
-    cloud[i].x = points[i].x();
-    cloud[i].y = points[i].y();
-    cloud[i].z = points[i].z();
-    cloud[i].intensity = i < intensities.size() ? intensities[i] : 0.f;
-  }
+  // A PCLPointCloud2 carries the double time field, which no PCL point type has.
+  pcl::PCLPointCloud2 cloud;
+  auto field = [&](const char* name, std::uint32_t offset, std::uint8_t type) {
+    pcl::PCLPointField f;
+    f.name = name;
+    f.offset = offset;
+    f.datatype = type;
+    f.count = 1;
+    cloud.fields.push_back(f);
+  };
+  field("x", 0, pcl::PCLPointField::FLOAT32);
+  field("y", 4, pcl::PCLPointField::FLOAT32);
+  field("z", 8, pcl::PCLPointField::FLOAT32);
+  field("intensity", 12, pcl::PCLPointField::FLOAT32);
+  if (timed) field("gps_time", 16, pcl::PCLPointField::FLOAT64);
+  cloud.point_step = timed ? 24 : 16;
   cloud.width = static_cast<std::uint32_t>(points.size());
   cloud.height = 1;
+  cloud.row_step = cloud.point_step * cloud.width;
+  cloud.is_dense = true;
+  cloud.data.resize(static_cast<size_t>(cloud.row_step));
+  for (size_t i = 0; i < points.size(); ++i) {
+    std::uint8_t* row = cloud.data.data() + i * cloud.point_step;
+    const float xyzi[4] = {points[i].x(), points[i].y(), points[i].z(),
+                           i < intensities.size() ? intensities[i] : 0.f};
+    std::memcpy(row, xyzi, sizeof xyzi);
+    if (timed) {
+      const double t = i < gps_times.size() ? gps_times[i] : 0.0;
+      std::memcpy(row + 16, &t, sizeof t);
+    }
+  }
   pcl::PLYWriter writer;
-  if (writer.write(path, cloud, true, false) != 0) throw Error(path + ": cannot write PLY");
+  if (writer.write(path, cloud, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), true, false) != 0) {
+    throw Error(path + ": cannot write PLY");
+  }
 }
 
 }  // namespace livgo::pipeline

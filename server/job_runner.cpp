@@ -3,17 +3,18 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/logging.hpp"
 
 namespace fs = std::filesystem;
 
 namespace livgo::server {
 
-JobRunner::JobRunner(std::string data_dir, ConfigLoader load_config, const PresetCatalog& presets,
-                     JobLogRouter& logs)
-    : data_dir_(std::move(data_dir)), load_config_(std::move(load_config)), presets_(presets), logs_(logs) {}
+JobRunner::JobRunner(std::string data_dir, ConfigLoader load_config, const PresetCatalog& presets)
+    : data_dir_(std::move(data_dir)), load_config_(std::move(load_config)), presets_(presets) {}
 
 namespace {
 
@@ -42,8 +43,13 @@ JobOutcome JobRunner::run(const Job& job, const CancelToken& cancel, const Progr
   // Users see messages and the log: job folders appear as relative names, nothing else of
   // the server's disk.
   const std::vector<std::string> scrub = {paths.inputs + "/", paths.dir + "/", data_dir_ + "/"};
-  logs_.begin_job(paths.log, scrub);
   JobOutcome outcome;
+  std::optional<ThreadLogFile> log;
+  try {
+    log.emplace(paths.log, scrub, true);  // appended: each run's lines follow the last's
+  } catch (const Error&) {
+    return {JobState::failed, "cannot write the job log", ""};
+  }
   try {
     outcome = run_checked(job, cancel, progress);
   } catch (const Cancelled&) {
@@ -54,7 +60,6 @@ JobOutcome JobRunner::run(const Job& job, const CancelToken& cancel, const Progr
     outcome.error = scrub_paths(e.what(), scrub);
     spdlog::error("{}", e.what());
   }
-  logs_.end_job();
   return outcome;
 }
 

@@ -11,7 +11,6 @@
 #include "pipeline/map_pipeline.hpp"
 #include "server/job.hpp"
 #include "server/job_files.hpp"
-#include "server/job_log.hpp"
 
 namespace livgo::server {
 
@@ -32,8 +31,7 @@ struct JobOutcome {
 
 class JobRunner {
  public:
-  JobRunner(std::string data_dir, ConfigLoader load_config, const PresetCatalog& presets,
-            JobLogRouter& logs);
+  JobRunner(std::string data_dir, ConfigLoader load_config, const PresetCatalog& presets);
   // percent in [0, 100), stage name. Never throws.
   using ProgressFn = std::function<void(double percent, const std::string& stage)>;
   JobOutcome run(const Job& job, const CancelToken& cancel, const ProgressFn& progress);
@@ -43,7 +41,6 @@ class JobRunner {
   std::string data_dir_;
   ConfigLoader load_config_;
   const PresetCatalog& presets_;
-  JobLogRouter& logs_;
 };
 
 }  // namespace livgo::server

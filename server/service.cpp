@@ -27,7 +27,7 @@ struct Service::Impl {
       : options(std::move(o)),
         store((prepare_data_dir(options), options.data_dir + "/jobs.sqlite")),
         presets(options.config_dir),
-        runner(options.data_dir, std::move(load_config), presets, *log_router),
+        runner(options.data_dir, std::move(load_config), presets),
         pool(store, runner, options.workers),
         context{options, store, pool, presets, metrics, [this](const std::string& id) { return remove_job(id); }, {}} {
     server.new_task_queue = [n = options.http_threads] { return new httplib::ThreadPool(n); };
@@ -51,9 +51,6 @@ struct Service::Impl {
     if (janitor.joinable()) janitor.join();
     server.stop();
     pool.stop();
-    // The router stays on the default logger only as long as the service lives.
-    auto& sinks = spdlog::default_logger()->sinks();
-    sinks.erase(std::remove(sinks.begin(), sinks.end(), log_router), sinks.end());
   }
 
   static void prepare_data_dir(const ServiceOptions& o) {
@@ -105,7 +102,6 @@ struct Service::Impl {
   }
 
   ServiceOptions options;
-  std::shared_ptr<JobLogRouter> log_router = make_router();
   JobStore store;
   PresetCatalog presets;
   JobRunner runner;
@@ -117,12 +113,6 @@ struct Service::Impl {
   std::condition_variable janitor_wake;
   bool stopping = false;
   std::thread janitor;
-
-  static std::shared_ptr<JobLogRouter> make_router() {
-    auto router = std::make_shared<JobLogRouter>();
-    spdlog::default_logger()->sinks().push_back(router);
-    return router;
-  }
 };
 
 Service::Service(ServiceOptions options, ConfigLoader load_config) {

@@ -1,11 +1,18 @@
 // `livgo map --config F --bag B [--obs F --nav F ...] -o OUT`: a trajectory and a point map
 // from a log; with gnss.enable, georeferenced by the tightly coupled GNSS fusion.
+#include <pthread.h>
+#include <signal.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
@@ -23,6 +30,94 @@ struct MapArgs {
   double duration = 0.0;
   bool force = false;
 };
+// Progress on stderr: a bar redrawn in place on a terminal (percent of log time, stage,
+// frames/s), a plain line every 10 % otherwise (logs, CI).
+class ProgressDisplay {
+ public:
+  ProgressDisplay() : terminal_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+
+  void progress(double fraction, std::string_view stage) {
+    fraction_ = fraction;
+    stage_ = std::string(stage);
+    if (terminal_) {
+      draw(false);
+    } else if (const int decile = static_cast<int>(fraction * 10); decile != last_decile_) {
+      last_decile_ = decile;
+      spdlog::info("{:3d}% {}, {} frames, {:.1f} frames/s", decile * 10, stage_, frames_, rate());
+    }
+  }
+  void frame(size_t frames) {
+    frames_ = frames;
+    if (terminal_) draw(false);
+  }
+  void finish() {
+    if (!terminal_ || !drawn_) return;
+    draw(true);
+    std::fputc('\n', stderr);
+  }
+
+ private:
+  double rate() const {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return s > 0 ? static_cast<double>(frames_) / s : 0.0;
+  }
+  void draw(bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && drawn_ && now - last_draw_ < std::chrono::milliseconds(100)) return;
+    last_draw_ = now;
+    drawn_ = true;
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(fraction_ * kWidth);
+    std::string bar(static_cast<size_t>(filled), '#');
+    bar.append(static_cast<size_t>(kWidth - filled), '.');
+    std::fprintf(stderr, "\r[%s] %3d%%  %-16s %6zu frames  %5.1f frames/s ", bar.c_str(),
+                 static_cast<int>(fraction_ * 100), stage_.c_str(), frames_, rate());
+    std::fflush(stderr);
+  }
+
+  bool terminal_;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+  bool drawn_ = false;
+  double fraction_ = 0.0;
+  std::string stage_;
+  size_t frames_ = 0;
+  int last_decile_ = -1;
+};
+
+// The first Ctrl-C (or SIGTERM) cancels the run, which then writes what it mapped; a second one
+// ends the process at once. Signals are taken by one thread that blocks for them; every other
+// thread (the estimator's included) keeps them blocked.
+class InterruptWatcher {
+ public:
+  explicit InterruptWatcher(CancelToken& cancel) {
+    sigemptyset(&signals_);
+    sigaddset(&signals_, SIGINT);
+    sigaddset(&signals_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &signals_, &previous_);
+    thread_ = std::thread([this, &cancel] {
+      const timespec wait{0, 100 * 1000 * 1000};
+      bool once = false;
+      while (!done_) {
+        if (sigtimedwait(&signals_, nullptr, &wait) <= 0) continue;
+        if (once) _exit(130);
+        once = true;
+        spdlog::warn("interrupted: writing what was mapped so far (press Ctrl-C again to abort)");
+        cancel.cancel();
+      }
+    });
+  }
+  ~InterruptWatcher() {
+    done_ = true;
+    thread_.join();
+    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+  }
+
+ private:
+  sigset_t signals_{}, previous_{};
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
 }  // namespace
 
 void register_map_command(CLI::App& app) {
@@ -53,14 +148,20 @@ void register_map_command(CLI::App& app) {
     request.replace_existing = args->force;
     if (args->duration > 0) request.max_duration_s = args->duration;
     request.config_yaml = to_yaml(options);
-    int last_decile = -1;
-    Progress progress([&](double f, std::string_view stage) {
-      const int decile = static_cast<int>(f * 10);
-      if (decile != last_decile) spdlog::info("{:3d}% {}", decile * 10, stage);
-      last_decile = decile;
-    });
+    ProgressDisplay display;
+    Progress progress([&](double f, std::string_view stage) { display.progress(f, stage); });
+    request.on_frame = [&](size_t frames) { display.frame(frames); };
+    request.keep_partial_on_cancel = true;
     CancelToken cancel;
-    const auto s = pipeline::run_map(request, options.map, progress, cancel);
+    pipeline::MapSummary s;
+    try {
+      InterruptWatcher watcher(cancel);
+      s = pipeline::run_map(request, options.map, progress, cancel);
+    } catch (...) {
+      display.finish();  // the error line starts on a line of its own
+      throw;
+    }
+    display.finish();
     std::printf("%s: %zu frames (%zu ok, %zu IMU only, %zu skipped) over %.1f s of log, "
                 "path %.1f m, %zu map points; frame median %.2f ms, p95 %.2f ms; %.1f s wall\n",
                 s.output_dir.c_str(), s.frames, s.frames_ok, s.frames_imu_only, s.frames_skipped,
@@ -69,6 +170,11 @@ void register_map_command(CLI::App& app) {
     if (!s.gnss_status.empty()) {
       std::printf("GNSS: %s; %zu epochs fused, %zu mode switches\n", s.gnss_status.c_str(),
                   s.gnss_epochs_fused, s.mode_switches);
+    }
+    if (s.interrupted) {
+      std::printf("interrupted: the outputs cover the first %.1f s of the log\n", s.log_seconds);
+      std::fflush(stdout);
+      std::exit(130);  // outputs are complete and committed; the caller learns it was cut short
     }
   });
 }

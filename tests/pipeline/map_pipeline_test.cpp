@@ -1,5 +1,8 @@
 // `livgo map` as a library call on the simulated campus log: outputs, accuracy, bad input.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <optional>
@@ -7,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "eval/tum_io.hpp"
 #include "pipeline/map_pipeline.hpp"
 #include "pipeline/point_cloud_io.hpp"
 #include "tests/pipeline/lio_test_support.hpp"
@@ -52,9 +56,39 @@ TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
   CancelToken cancel;
   const auto summary = pipeline::run_map(request, options_for(log), progress, cancel);
 
-  for (const char* f : {"trajectory_local.tum", "map.ply", "frames.csv", "stats.json", "livgo.yaml"}) {
+  for (const char* f : {"trajectory_local.tum", "map.ply", "frames.csv", "stats.json", "livgo.yaml", "run.log"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
+  {
+    // Each point carries the GPS time of its scan, inside the log's span.
+    std::ifstream ply(out / "map.ply", std::ios::binary);
+    std::string header, line;
+    size_t vertices = 0;
+    while (std::getline(ply, line) && line != "end_header") {
+      header += line + "\n";
+      if (line.rfind("element vertex ", 0) == 0) vertices = std::stoul(line.substr(15));
+    }
+    EXPECT_NE(header.find("property double gps_time"), std::string::npos) << header;
+    ASSERT_GT(vertices, 1000u);
+    struct Row {
+      float x, y, z, intensity;
+      double t;
+    };
+    static_assert(sizeof(Row) == 24);
+    std::vector<Row> rows(vertices);
+    ply.read(reinterpret_cast<char*>(rows.data()), static_cast<std::streamsize>(vertices * sizeof(Row)));
+    ASSERT_TRUE(ply);
+    const auto traj = eval::read_tum((out / "trajectory_local.tum").string());
+    const double t0 = traj.poses.front().time.seconds(), t1 = traj.poses.back().time.seconds();
+    EXPECT_GE(rows.front().t, t0 - 1e-6);
+    EXPECT_LE(rows.back().t, t1 + 1e-6);
+    EXPECT_GT(rows.back().t - rows.front().t, 10.0);
+  }
+  const std::string run_log = [&] {
+    std::ifstream in(out / "run.log");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }();
+  EXPECT_NE(run_log.find("initialised"), std::string::npos) << run_log;
   EXPECT_GT(summary.frames_ok, 150u);
   EXPECT_LE(summary.frames_imu_only, 2u);  // the map needs a frame or two to grow planes
   EXPECT_GT(summary.map_points, 10000u);
@@ -214,6 +248,61 @@ TEST(MapPipeline, CancelLeavesNoOutputFolder) {
   });
   EXPECT_THROW(pipeline::run_map(request, options_for(log), progress, cancel), Cancelled);
   EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace livgo
+
+namespace livgo {
+namespace {
+
+// `livgo map` stopped by Ctrl-C (SIGINT) once it reports 10 %: it writes what it mapped, says
+// so in stats.json, and exits 130.
+TEST(MapCli, InterruptWritesWhatWasMappedAndExits130) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const fs::path out = fs::temp_directory_path() / "livgo_pipeline_test" / "interrupted";
+  fs::remove_all(out);
+  fs::create_directories(out.parent_path());
+  const std::string log = test::lio_log_dir();
+  int pipe_fds[2];
+  ASSERT_EQ(pipe(pipe_fds), 0);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(pipe_fds[1], 2);
+    dup2(pipe_fds[1], 1);
+    close(pipe_fds[0]);
+    const std::string bin = std::string(LIVGO_BINARY_DIR) + "/livgo";
+    const std::string config = log + "/livgo.yaml", bag = log + "/log.bag", dir = out.string();
+    execl(bin.c_str(), bin.c_str(), "map", "--config", config.c_str(), "--bag", bag.c_str(), "-o", dir.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(pipe_fds[1]);
+  std::string output;
+  bool sent = false;
+  char buf[512];
+  for (ssize_t n; (n = read(pipe_fds[0], buf, sizeof buf)) > 0;) {
+    output.append(buf, static_cast<size_t>(n));
+    if (!sent && output.find(" 10% mapping") != std::string::npos) {
+      kill(pid, SIGINT);
+      sent = true;
+    }
+  }
+  close(pipe_fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(sent) << output;
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << output;
+  EXPECT_NE(output.find("interrupted"), std::string::npos) << output;
+  std::ifstream in(out / "stats.json");
+  ASSERT_TRUE(in) << "no outputs after the interrupt\n" << output;
+  const auto stats = nlohmann::json::parse(in);
+  EXPECT_TRUE(stats["interrupted"].get<bool>());
+  EXPECT_LT(stats["log_seconds"].get<double>(), 19.0);
+  EXPECT_GT(stats["frames"]["ok"].get<int>(), 5);
+  EXPECT_GT(eval::read_tum((out / "trajectory_local.tum").string()).poses.size(), 5u);
+  EXPECT_TRUE(fs::exists(out / "map.ply"));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "core/logging.hpp"
 #include "server/job_files.hpp"
 #include "server/job_log.hpp"
 #include "server/job_store.hpp"
