@@ -122,10 +122,12 @@ ThreadLogFile::~ThreadLogFile() { thread_router()->remove(route_.get()); }
 void setup_logging(LogLevel level) {
   spdlog::drop("livgo");  // calling twice (tests, server restarts) must not throw
   auto logger = spdlog::stderr_color_mt("livgo");
-  attach_thread_router(*logger);
   logger->set_pattern("%^[%l]%$ %v");
+  // The level is the console's: run and job logs keep info lines even under --log-level warn.
+  logger->sinks().front()->set_level(to_spdlog(level));
+  attach_thread_router(*logger);
   spdlog::set_default_logger(logger);
-  spdlog::set_level(to_spdlog(level));
+  spdlog::set_level(std::min(to_spdlog(level), spdlog::level::info));
 }
 
 }  // namespace livgo

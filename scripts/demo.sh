@@ -43,5 +43,25 @@ step "the same, SE3 aligned"
 "$livgo" eval --gt "$out/campus/groundtruth.tum" --est "$out/campus_map/trajectory_enu.tum" 2>/dev/null
 echo
 echo "outputs: $out/campus_map (trajectory_enu.tum, trajectory.kml, trajectory.geojson, map.ply in ENU, georef.json, gnss.csv, stats.json)"
+step "livgo serve: the same log as a job of the mapping service (loopback, a free port)"
+serve_dir=$(mktemp -d)
+"$livgo" --log-level warn serve --data "$serve_dir/data" --port 0 --port-file "$serve_dir/port" &
+serve_pid=$!
+for _ in $(seq 100); do [ -s "$serve_dir/port" ] && break; sleep 0.1; done
+api="http://127.0.0.1:$(cat "$serve_dir/port")/api/v1"
+job=$(curl -sf -F files=@"$out/campus/log.bag" -F config=@"$out/campus/livgo.yaml" \
+  -F set=gnss.enable=true -F name=demo "$api/jobs" | sed 's/.*"id":"\([0-9a-f]*\)".*/\1/')
+echo "POST $api/jobs -> job $job"
+for _ in $(seq 600); do
+  state=$(curl -sf "$api/jobs/$job" | sed 's/.*"status":{"code":[0-9]*,"name":"\([a-z]*\)"}.*/\1/')
+  case "$state" in completed|failed|canceled) break ;; esac
+  sleep 0.5
+done
+echo "job $job: $state"
+curl -sf "$api/jobs/$job/assets"; echo
+kill "$serve_pid"; wait "$serve_pid" 2>/dev/null || true
+rm -rf "$serve_dir"
+echo "(livgo serve --data DIR serves the web UI at http://127.0.0.1:8780/; see the README)"
+
 step "livgo time 2017-01-01T00:00:00Z (the last leap second)"
 "$livgo" time 2017-01-01T00:00:00Z

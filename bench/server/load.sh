@@ -70,14 +70,23 @@ start_server upload
 big=$work/big.bin
 truncate -s 2G "$big"  # sparse: reading it costs nothing, so the figure is the server's
 sync
-multipart=$(curl -s -o "$work/post.json" -w '%{speed_upload} %{http_code}' -F files=@"$big" -F name=big "$base/jobs")
-post_id=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["id"])' "$work/post.json")
-curl -sf -X POST "$base/jobs/$post_id/cancel" > /dev/null || true
-curl -sf -X DELETE "$base/jobs/$post_id" > /dev/null
-sync
-init=$(curl -sf -F name=bigput "$base/jobs/init" | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
-raw=$(curl -s -o /dev/null -w '%{speed_upload} %{http_code}' -T "$big" "$base/jobs/$init/files/big.bin?offset=0")
-curl -sf -X DELETE "$base/jobs/$init" > /dev/null
+# Three uploads each way: the first into a fresh server is often slower (the kernel is still
+# finding pages for the page cache), so all three are reported.
+multipart=""
+raw=""
+for i in 1 2 3; do
+  sync
+  m=$(curl -s -o "$work/post.json" -w '%{speed_upload} %{http_code}' -F files=@"$big" -F name=big$i "$base/jobs")
+  multipart="$multipart $m"
+  post_id=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["id"])' "$work/post.json")
+  curl -sf -X POST "$base/jobs/$post_id/cancel" > /dev/null || true
+  curl -sf -X DELETE "$base/jobs/$post_id" > /dev/null
+  sync
+  init=$(curl -sf -F name=bigput$i "$base/jobs/init" | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["id"])')
+  r=$(curl -s -o /dev/null -w '%{speed_upload} %{http_code}' -T "$big" "$base/jobs/$init/files/big.bin?offset=0")
+  raw="$raw $r"
+  curl -sf -X DELETE "$base/jobs/$init" > /dev/null
+done
 hwm_kb=$(awk '/VmHWM/{print $2}' /proc/$server_pid/status)
 echo "multipart POST: $(echo "$multipart" | awk '{for (i = 1; i < NF; i += 2) printf "%.0f MB/s (HTTP %s)  ", $i/1e6, $(i+1)}')"
 echo "raw PUT:        $(echo "$raw" | awk '{for (i = 1; i < NF; i += 2) printf "%.0f MB/s (HTTP %s)  ", $i/1e6, $(i+1)}')"
