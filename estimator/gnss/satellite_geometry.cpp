@@ -16,21 +16,25 @@ std::optional<SatelliteAtTransmission> satellite_at_transmission(const rtk::Navi
                                                                  int clock_iterations) {
   if (!std::isfinite(pseudorange_m) || pseudorange_m <= 0.0) return std::nullopt;
   // Signal time on the satellite's clock; the satellite clock is evaluated there first, as
-  // ephclk does, then the state at the corrected GPST instant.
+  // ephclk does, then the state at the corrected GPST instant. RTKLIB is evaluated once: the
+  // clock correction moves the instant by dts (under a millisecond), over which the orbit and
+  // clock are linear to far below a micrometre (0.5 a dts^2 < 1e-6 m), so the state is carried
+  // there with its velocity and drift. Each RTKLIB evaluation formats several time strings for
+  // its (disabled) trace calls, which was most of a GNSS epoch's cost.
   const Time signal_time = receive_time_tag.add_seconds(-pseudorange_m / kSpeedOfLight);
-  Time transmit_time = signal_time;
-  for (int i = 0; i < std::max(1, clock_iterations); ++i) {
-    const std::optional<rtk::SatelliteState> clock =
-        rtk::satellite_state(navigation, sat, transmit_time, receive_time_tag);
-    if (!clock) return std::nullopt;
-    transmit_time = signal_time.add_seconds(-clock->clock_bias_s);
+  const std::optional<rtk::SatelliteState> at_signal =
+      rtk::satellite_state(navigation, sat, signal_time, receive_time_tag);
+  if (!at_signal) return std::nullopt;
+  double dts = at_signal->clock_bias_s;
+  for (int i = 1; i < std::max(1, clock_iterations); ++i) {
+    dts = at_signal->clock_bias_s - at_signal->clock_drift_sps * dts;  // dts at signal - dts
   }
-  const std::optional<rtk::SatelliteState> state =
-      rtk::satellite_state(navigation, sat, transmit_time, receive_time_tag);
-  if (!state) return std::nullopt;
   SatelliteAtTransmission out;
-  out.transmit_time = transmit_time;
-  out.state = *state;
+  out.transmit_time = signal_time.add_seconds(-dts);
+  const double dt = diff_seconds(out.transmit_time, signal_time);  // -dts, to the nanosecond
+  out.state = *at_signal;
+  out.state.position_ecef += at_signal->velocity_ecef * dt;
+  out.state.clock_bias_s += at_signal->clock_drift_sps * dt;
   return out;
 }
 

@@ -316,16 +316,23 @@ TEST(GnssModels, SatelliteAtTransmissionSolvesTheLightTime) {
   Time epoch;
   const auto nav = simulated_navigation(epoch);
   const Time t = epoch.add_seconds(900.0);
-  const SatelliteId sat{GnssSystem::galileo, 3};
   const double pseudorange = 2.61e7;
-  const std::optional<SatelliteAtTransmission> s =
-      satellite_at_transmission(*nav, sat, t, pseudorange);
-  ASSERT_TRUE(s);
-  const double expected_s = -pseudorange / kSpeedOfLight - s->state.clock_bias_s;
-  EXPECT_NEAR(diff_seconds(s->transmit_time, t), expected_s, 2e-9);
-  const auto direct = rtk::satellite_state(*nav, sat, s->transmit_time, t);
-  ASSERT_TRUE(direct);
-  EXPECT_LT((direct->position_ecef - s->state.position_ecef).norm(), 1e-9);
+  for (const SatelliteId sat : {SatelliteId{GnssSystem::galileo, 3}, SatelliteId{GnssSystem::gps, 5},
+                                SatelliteId{GnssSystem::glonass, 2}, SatelliteId{GnssSystem::beidou, 8}}) {
+    const std::optional<SatelliteAtTransmission> s = satellite_at_transmission(*nav, sat, t, pseudorange);
+    if (!s) continue;  // not in this constellation
+    const double expected_s = -pseudorange / kSpeedOfLight - s->state.clock_bias_s;
+    EXPECT_NEAR(diff_seconds(s->transmit_time, t), expected_s, 2e-9);
+    // One RTKLIB evaluation carried over the clock correction by velocity and drift: the same
+    // as evaluating at the transmission instant, to a micrometre and a picosecond.
+    const auto direct = rtk::satellite_state(*nav, sat, s->transmit_time, t);
+    ASSERT_TRUE(direct);
+    EXPECT_LT((direct->position_ecef - s->state.position_ecef).norm(), 1e-6) << sat.to_string();
+    EXPECT_NEAR(direct->clock_bias_s, s->state.clock_bias_s, 1e-12) << sat.to_string();
+    EXPECT_LT((direct->velocity_ecef - s->state.velocity_ecef).norm(), 1e-3) << sat.to_string();
+  }
+  const SatelliteId sat{GnssSystem::galileo, 3};
+  ASSERT_TRUE(satellite_at_transmission(*nav, sat, t, pseudorange));
   EXPECT_FALSE(satellite_at_transmission(*nav, sat, t, kNaN));
   EXPECT_FALSE(satellite_at_transmission(*nav, SatelliteId{GnssSystem::qzss, 1}, t, pseudorange));
 }
