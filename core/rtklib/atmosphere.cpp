@@ -1,13 +1,27 @@
 #include "core/rtklib/atmosphere.hpp"
 
+#include <limits>
+
 #include "core/rtklib/rtklib_internal.hpp"
 
 namespace livgo::rtk {
 
 namespace {
 
-// Caller holds the lock.
-void geodetic_locked(const Eigen::Vector3d& ecef, double pos[3]) { ecef2pos(ecef.data(), pos); }
+// Caller holds the lock. An epoch asks for the same receiver position several times per
+// satellite (elevation, ionosphere, troposphere), and ecef2pos iterates: the last answer is
+// kept (exact: reused only for bit-identical input; guarded by the adapter's lock).
+void geodetic_locked(const Eigen::Vector3d& ecef, double pos[3]) {
+  static Eigen::Vector3d last_ecef = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  static double last_pos[3] = {0.0, 0.0, 0.0};
+  if (!(ecef.array() == last_ecef.array()).all()) {
+    ecef2pos(ecef.data(), last_pos);
+    last_ecef = ecef;
+  }
+  pos[0] = last_pos[0];
+  pos[1] = last_pos[1];
+  pos[2] = last_pos[2];
+}
 
 }  // namespace
 

@@ -490,10 +490,11 @@ std::vector<GnssFilter::Candidate> GnssFilter::candidates(const GnssEpoch& epoch
     std::optional<SatelliteAtTransmission> satellite;
     if (c.primary && clock && s.exclusion != Exclusion::unsupported_system &&
         s.exclusion != Exclusion::no_signal && s.exclusion != Exclusion::no_ephemeris) {
-      // One clock refinement, as pntpos: the second moves the transmission time by
-      // dts * drift, far below a nanosecond.
-      satellite =
-          satellite_at_transmission(navigation_, s.sat, epoch.t, c.primary->pseudorange_m, 1);
+      // The screening SPP evaluated it from the same pseudorange (its second clock refinement
+      // moves the transmission time by dts * drift, far below a nanosecond).
+      satellite = s.satellite ? s.satellite
+                              : satellite_at_transmission(navigation_, s.sat, epoch.t,
+                                                          c.primary->pseudorange_m, 1);
     }
     if (!satellite) {
       if (screened == Outcome::none) report.outcome.fill(Outcome::unavailable);
