@@ -68,10 +68,10 @@ rm -rf "$work/polling"
 echo "== 2 GiB upload"
 start_server upload
 big=$work/big.bin
-truncate -s 2G "$big"  # sparse: reading it costs nothing, so the figure is the server's
+truncate -s 2G "$big"  # sparse, and read once here: curl's first read of a sparse file has
+cat "$big" > /dev/null  # the kernel zero-fill 2 GiB of page cache on these same 2 cores
 sync
-# Three uploads each way: the first into a fresh server is often slower (the kernel is still
-# finding pages for the page cache), so all three are reported.
+# Three uploads each way, all reported.
 multipart=""
 raw=""
 for i in 1 2 3; do
