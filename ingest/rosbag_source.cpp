@@ -6,7 +6,9 @@
 #include <rosbag/view.h>
 #include <spdlog/spdlog.h>
 
+#include <deque>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <set>
 #include <utility>
@@ -82,9 +84,27 @@ struct RosbagSource::Impl {
   SourceSummary summary;
   std::map<std::string, std::string> type_of;  // every topic of the bag
 
+  // A message read from the bag whose conversion may still be running: JPEG/PNG decoding, most
+  // of a camera bag's cost, runs on worker threads while the bag reading goes on; results are
+  // taken (and counted) in bag order.
+  struct Converted {
+    std::optional<SensorData> data;
+    ConversionNotes notes;
+    std::string detail;
+  };
+  struct Pending {
+    std::string topic;
+    ros::Time bag_time;
+    bool image = false;
+    std::future<Converted> result;
+  };
+  std::deque<Pending> ahead;
+  size_t images_ahead = 0;
+
   void check_topics(std::vector<std::string>& readable);
   void detect_unit();
-  std::optional<SensorMessage> convert(const rosbag::MessageInstance& m);
+  Pending read(const rosbag::MessageInstance& m);
+  std::optional<SensorMessage> finish(Pending& p);
   void fail(const std::string& what) {
     summary.errors.push_back(what);
     spdlog::warn("{}", what);
@@ -182,14 +202,16 @@ std::optional<SensorData> wrap(std::optional<T> value) {
 
 }  // namespace
 
-std::optional<SensorMessage> RosbagSource::Impl::convert(const rosbag::MessageInstance& m) {
+RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstance& m) {
   const std::string& type = m.getDataType();
-  const std::string& topic = m.getTopic();
   const double offset = options.time.bag_to_gps_s;
-  ConversionNotes notes;
-  std::string detail;
-  std::optional<SensorData> data;
-  Time t;
+  Pending p;
+  p.topic = m.getTopic();
+  p.bag_time = m.getTime();
+  Converted c;
+  auto& notes = c.notes;
+  auto& detail = c.detail;
+  auto& data = c.data;
   if (type == "sensor_msgs/Imu") {
     if (auto msg = instantiate<sensor_msgs::Imu>(m, notes, detail))
       data = wrap(imu_from_ros(*msg, offset, accel_scale_value, notes));
@@ -203,8 +225,21 @@ std::optional<SensorMessage> RosbagSource::Impl::convert(const rosbag::MessageIn
     if (auto msg = instantiate<sensor_msgs::PointCloud2>(m, notes, detail))
       data = wrap(lidar_from_pointcloud2(*msg, offset, notes));
   } else if (type == "sensor_msgs/CompressedImage") {
-    if (auto msg = instantiate<sensor_msgs::CompressedImage>(m, notes, detail))
-      data = wrap(image_from_compressed(*msg, offset, notes));
+    // Deserialised here (rosbag is not thread-safe), decoded on a worker.
+    if (auto msg = instantiate<sensor_msgs::CompressedImage>(m, notes, detail)) {
+      p.image = true;
+      p.result = std::async(std::launch::async, [msg, offset] {
+        Converted out;
+        try {
+          out.data = wrap(image_from_compressed(*msg, offset, out.notes));
+        } catch (const std::exception& e) {  // out of memory for a huge image, say
+          out.notes.rejected = "cannot decode the image";
+          out.detail = e.what();
+        }
+        return out;
+      });
+      return p;
+    }
   } else if (type == "sensor_msgs/Image") {
     if (auto msg = instantiate<sensor_msgs::Image>(m, notes, detail))
       data = wrap(image_from_ros(*msg, offset, notes));
@@ -226,6 +261,19 @@ std::optional<SensorMessage> RosbagSource::Impl::convert(const rosbag::MessageIn
   } else {
     notes.rejected = "unsupported message type " + type;
   }
+  std::promise<Converted> ready;
+  ready.set_value(std::move(c));
+  p.result = ready.get_future();
+  return p;
+}
+
+std::optional<SensorMessage> RosbagSource::Impl::finish(Pending& p) {
+  const double offset = options.time.bag_to_gps_s;
+  Converted c = p.result.get();
+  auto& notes = c.notes;
+  auto& data = c.data;
+  const std::string& topic = p.topic;
+  Time t;
   TopicSummary& ts = summary.topic(topic);
   ++ts.read;
   for (const auto& [reason, n] : notes.removed) ts.removed[reason] += n;
@@ -234,7 +282,7 @@ std::optional<SensorMessage> RosbagSource::Impl::convert(const rosbag::MessageIn
     if (notes.rejected == kCorrupt && ++corrupt_messages == 1) {
       // Once per bag: the counts say how many more.
       const std::string what = path + ": corrupt data in " + topic + " at bag time " +
-                               std::to_string(m.getTime().toSec()) + " s (" + detail +
+                               std::to_string(p.bag_time.toSec()) + " s (" + c.detail +
                                "); such messages are dropped and counted";
       summary.errors.push_back(what);
       spdlog::warn("{}", what);
@@ -262,7 +310,7 @@ std::optional<SensorMessage> RosbagSource::Impl::convert(const rosbag::MessageIn
       t = std::get<NavSatFix>(*data).t;
       break;
     default:
-      t = gps_from_bag_stamp(m.getTime(), offset);
+      t = gps_from_bag_stamp(p.bag_time, offset);
       break;
   }
   ++ts.delivered;
@@ -315,25 +363,34 @@ std::optional<std::pair<Time, Time>> RosbagSource::record_span() const {
 
 std::optional<SensorMessage> RosbagSource::next() {
   Impl& s = *impl_;
-  while (!s.done) {
-    std::optional<SensorMessage> out;
-    try {
-      if (s.it == s.view->end()) {
-        s.done = true;
+  // Read ahead until two images are decoding (or a bounded number of messages is waiting), so
+  // the decoders overlap the reading; memory stays bounded by the window.
+  constexpr size_t kMaxImagesAhead = 4, kMaxAhead = 1024;
+  for (;;) {
+    while (!s.done && s.images_ahead < kMaxImagesAhead && s.ahead.size() < kMaxAhead) {
+      try {
+        if (s.it == s.view->end()) {
+          s.done = true;
+          break;
+        }
+        s.ahead.push_back(s.read(*s.it));
+        if (s.ahead.back().image) ++s.images_ahead;
+        ++s.it;
+      } catch (const std::exception& e) {
+        // Usually a corrupt chunk: rosbag cannot resynchronise inside a chunk, so the rest of
+        // the bag is given up (what was read stays valid).
+        s.fail(s.path + ": corrupt ROS bag data after " +
+               std::to_string(s.summary.total_read() + s.ahead.size()) +
+               " messages, the rest of the bag is skipped: " + e.what());
         break;
       }
-      out = s.convert(*s.it);
-      ++s.it;
-    } catch (const std::exception& e) {
-      // Usually a corrupt chunk: rosbag cannot resynchronise inside a chunk, so the rest of
-      // the bag is given up (what was read stays valid).
-      s.fail(s.path + ": corrupt ROS bag data after " + std::to_string(s.summary.total_read()) +
-             " messages, the rest of the bag is skipped: " + e.what());
-      break;
     }
-    if (out) return out;
+    if (s.ahead.empty()) return std::nullopt;
+    Impl::Pending p = std::move(s.ahead.front());
+    s.ahead.pop_front();
+    if (p.image) --s.images_ahead;
+    if (auto out = s.finish(p)) return out;
   }
-  return std::nullopt;
 }
 
 const SourceSummary& RosbagSource::summary() const { return impl_->summary; }

@@ -190,8 +190,11 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   ingest::RosbagSource* bag = nullptr;
   ingest::MergedStream stream(options.stream);
   {
-    auto source = std::make_unique<ingest::RosbagSource>(
-        request.bag_path, ingest::RosbagSourceOptions::from_rig(options.estimator.rig));
+    auto source_options = ingest::RosbagSourceOptions::from_rig(options.estimator.rig);
+    // Nothing uses images until the visual update exists: not decoding them is most of the
+    // reading cost of a camera bag.
+    if (!options.estimator.visual.enable) source_options.topics.camera.clear();
+    auto source = std::make_unique<ingest::RosbagSource>(request.bag_path, source_options);
     bag = source.get();
     stream.add(std::move(source));
   }
