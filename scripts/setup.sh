@@ -18,7 +18,7 @@ packages=(
   # simulator: ray casting, JPEG images, ROS1 bags (+ Debian's python rosbag as the
   # independent reader in tests), geodesy
   libembree-dev libopencv-dev librosbag-storage-dev libsensor-msgs-dev
-  libstd-msgs-dev python3-rosbag python3-genmsg
+  libstd-msgs-dev python3-rosbag python3-genmsg python3-sensor-msgs
   libgeographiclib-dev libproj-dev
   # estimator tools: PLY/PCD point-cloud readers (`livgo lidar register`)
   libpcl-dev
