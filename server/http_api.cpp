@@ -211,15 +211,9 @@ class Routes {
       send_error(res, 500, "internal error");
     });
 
-    // curl and others ask before sending a large body: refuse an oversized one without it.
-    s.set_expect_100_continue_handler([this](const Request& req, Response& res) {
-      if (req.get_header_value<uint64_t>("Content-Length") > c_.options.max_upload_bytes + kMultipartSlack) {
-        send_error(res, 413, "upload larger than the limit of " + std::to_string(c_.options.max_upload_bytes) + " bytes");
-        return 413;
-      }
-      return 100;
-    });
-
+    // No Expect: 100-continue handler: httplib 0.11 answers a refused expectation but keeps the
+    // connection, so the client's body would be parsed as requests. The default (100) lets the
+    // body come, and the upload handlers refuse it (draining a modest excess).
     s.Get("/api/v1/health", [](const Request&, Response& res) { send_json(res, 200, {{"status", "ok"}}); });
     s.Get("/api/v1/info", [this](const Request&, Response& res) { info(res); });
     s.Get("/metrics", [this](const Request&, Response& res) { metrics(res); });
