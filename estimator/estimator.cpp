@@ -240,6 +240,9 @@ void Estimator::feed_lidar(LidarScan scan) {
 }
 
 void Estimator::finish() {
+  // No more input: nothing can arrive late any more, so what the IMU covers is processed now.
+  input_finished_ = true;
+  process_ready();
   while (!scans_.empty()) {
     emit_skipped(scans_.front().scan, "end of input before IMU covered the sweep");
     scans_.pop_front();
@@ -260,8 +263,13 @@ void Estimator::emit_skipped(const LidarScan& scan, const std::string& reason) {
 
 void Estimator::process_ready() {
   // Scans and GNSS epochs in time order, each once the IMU covers it; scans wait a little
-  // longer when GNSS is on, for epochs that arrive late.
-  const double scan_wait = gnss_ ? options_.gnss.max_latency_s : 0.0;
+  // longer when GNSS is on, for epochs that arrive late. An epoch stamped in GPS time reaches
+  // the input when the LIVO clock has run on by the time offset, so a positive offset adds to
+  // the wait (with 0.56 s and a plain 0.2 s wait every epoch after the georeference was late).
+  double scan_wait = 0.0;
+  if (gnss_ && !input_finished_) {
+    scan_wait = options_.gnss.max_latency_s + std::max(0.0, gnss_->time_offset_s());
+  }
   while (initialized_ && have_imu_) {
     const bool have_scan = !scans_.empty();
     const bool have_gnss = !gnss_epochs_.empty();

@@ -159,6 +159,8 @@ class Estimator {
   lidar::DegeneracyMonitor degeneracy_;
 
   bool initialized_ = false;
+
+  bool input_finished_ = false;  // finish() was called
   bool map_started_ = false;
   esikf::State state_;
   esikf::Covariance covariance_ = esikf::Covariance::Identity();

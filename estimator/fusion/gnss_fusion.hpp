@@ -169,6 +169,8 @@ class GnssFusion {
 
   // The LIVO time of a GNSS epoch (after the georeference).
   Time livo_time(const GnssEpoch& epoch) const;
+  // t_gnss - t_livo in use (0 before the georeference).
+  double time_offset_s() const { return georeference_ ? georeference_->time_offset_s : 0.0; }
 
   // After the georeference: one epoch's update of x, P at its LIVO time. `gyro` is the
   // measured body rate there, `lambda_min` the smoothed degeneracy measure.

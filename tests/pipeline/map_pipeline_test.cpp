@@ -150,6 +150,33 @@ TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
   EXPECT_GT(stats["gnss"]["measurements"]["pseudorange"]["used"].get<int>(), 100);
 }
 
+// A GNSS clock 0.6 s ahead of the recorder: each epoch reaches the estimator 0.6 s after its
+// LIVO time, longer than gnss.max_latency_s (0.2 s); the LiDAR frames wait for it, so epochs
+// are fused (before, every epoch after the georeference was dropped as late).
+TEST(MapPipeline, GnssClockFarAheadOfTheRecorderIsStillFused) {
+  const std::string log = LIVGO_OFFSET_LOG;
+  if (!fs::exists(log + "/log.bag")) GTEST_SKIP() << log << " missing: run through ctest (fixture simulate.campus_offset_log)";
+  auto options = options_for(log);
+  options.estimator.gnss.enable = true;
+  const fs::path out = scratch("gnss_offset");
+  pipeline::MapRequest request;
+  request.bag_path = log + "/log.bag";
+  request.output_dir = out.string();
+  Progress progress;
+  CancelToken cancel;
+  const auto summary = pipeline::run_map(request, options, progress, cancel);
+  ASSERT_TRUE(summary.georeferenced) << summary.gnss_status;
+  const auto georef = nlohmann::json::parse(std::ifstream(out / "georef.json"));
+  EXPECT_NEAR(georef["time_offset_s"].get<double>(), 0.6, 0.02);
+  const auto stats = nlohmann::json::parse(std::ifstream(out / "stats.json"));
+  // Only epochs of the moment the georeference switches the wait on can be late.
+  const auto& drops = stats["estimator_drops"];
+  const char* late = "gnss: epoch arrived after its time was processed (raise gnss.max_latency_s)";
+  EXPECT_LE(drops.contains(late) ? drops[late].get<int>() : 0, 5) << drops.dump();
+  // 10 Hz GNSS from the georeference (about 14 s in) to the end of the 20 s walk.
+  EXPECT_GT(summary.gnss_epochs_fused, 40u);
+}
+
 // GNSS switched on but the bag has no GNSS topic: the run is LIO, and says why.
 TEST(MapPipeline, GnssWithoutGnssDataRunsAsLio) {
   LIVGO_REQUIRE_LIO_LOG();
