@@ -215,7 +215,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     }
     if (use_gnss && request.obs_paths.empty() && request.ubx_paths.empty() &&
         !types.count(topics.gnss_meas)) {
-      spdlog::warn("{}: no GNSS topic '{}' (rig.topics.gnss_meas) and no --obs file: running as LIO",
+      spdlog::warn("{}: no GNSS topic '{}' (rig.topics.gnss_meas) and no --obs/--ubx file: running as LIO",
                    request.bag_path, topics.gnss_meas);
     }
   }
@@ -228,7 +228,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     for (const auto& ubx : request.ubx_paths) stream.add(std::make_unique<ingest::UbxSource>(ubx));
   }
   StagedFolder folder(request.output_dir, request.replace_existing);
-  const ThreadLogFile run_log(folder.file("run.log"));
+  const ThreadLogFile run_log(folder.file("run.log"), request.hidden_path_prefixes);
 
   MapSummary summary;
   if (options.estimator.visual.enable) {
@@ -509,7 +509,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   stats["wall_seconds"] = summary.wall_seconds;
   {
     std::ofstream out(folder.file("stats.json"));
-    out << stats.dump(2) << "\n";
+    out << scrub_paths(stats.dump(2), request.hidden_path_prefixes) << "\n";
     if (!out) throw Error(folder.file("stats.json") + ": write failed");
   }
   folder.commit();

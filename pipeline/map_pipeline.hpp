@@ -73,6 +73,9 @@ struct MapRequest {
   bool keep_partial_on_cancel = false;
   // Called after each LiDAR frame with the number of frames so far (progress displays).
   std::function<void(size_t frames)> on_frame;
+  // Cut out of run.log and stats.json (which name input files): the server's own folders,
+  // which its users must not see.
+  std::vector<std::string> hidden_path_prefixes;
 };
 
 struct TimingSummary {

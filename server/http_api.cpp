@@ -296,36 +296,34 @@ class Routes {
 
   void metrics(Response& res) {
     std::string out;
-    auto line = [&](const std::string& s) { out += s + "\n"; };
-    line("# HELP livgo_jobs Jobs in the store by state.");
-    line("# TYPE livgo_jobs gauge");
+    auto family = [&](const char* name, const char* type, const char* help) {
+      out += std::string("# HELP ") + name + " " + help + "\n# TYPE " + name + " " + type + "\n";
+    };
+    auto sample = [&](const std::string& name_and_labels, const std::string& value) {
+      out += name_and_labels + " " + value + "\n";
+    };
+    family("livgo_jobs", "gauge", "Jobs in the store by state.");
     for (const auto& [state, n] : c_.store.counts()) {
-      line("livgo_jobs{state=\"" + std::string(state_name(state)) + "\"} " + std::to_string(n));
+      sample("livgo_jobs{state=\"" + std::string(state_name(state)) + "\"}", std::to_string(n));
     }
-    line("# HELP livgo_workers Worker threads.");
-    line("# TYPE livgo_workers gauge");
-    line("livgo_workers " + std::to_string(c_.pool.workers()));
-    line("# HELP livgo_workers_busy Workers running a job.");
-    line("# TYPE livgo_workers_busy gauge");
-    line("livgo_workers_busy " + std::to_string(c_.pool.running()));
+    family("livgo_workers", "gauge", "Worker threads.");
+    sample("livgo_workers", std::to_string(c_.pool.workers()));
+    family("livgo_workers_busy", "gauge", "Workers running a job.");
+    sample("livgo_workers_busy", std::to_string(c_.pool.running()));
     const auto& stats = c_.pool.stats();
-    line("# HELP livgo_job_processing_seconds_total Wall time of finished job runs.");
-    line("# TYPE livgo_job_processing_seconds_total counter");
-    line("livgo_job_processing_seconds_total " + std::to_string(stats.processing_seconds.load()));
-    line("# HELP livgo_job_runs_total Finished job runs by outcome.");
-    line("# TYPE livgo_job_runs_total counter");
-    line("livgo_job_runs_total{outcome=\"completed\"} " + std::to_string(stats.runs_completed.load()));
-    line("livgo_job_runs_total{outcome=\"failed\"} " + std::to_string(stats.runs_failed.load()));
-    line("livgo_job_runs_total{outcome=\"canceled\"} " + std::to_string(stats.runs_canceled.load()));
-    line("# HELP livgo_upload_bytes_total Bytes of uploaded files received.");
-    line("# TYPE livgo_upload_bytes_total counter");
-    line("livgo_upload_bytes_total " + std::to_string(c_.metrics.upload_bytes.load()));
-    line("# HELP livgo_http_responses_total HTTP responses by status code.");
-    line("# TYPE livgo_http_responses_total counter");
+    family("livgo_job_processing_seconds_total", "counter", "Wall time of finished job runs.");
+    sample("livgo_job_processing_seconds_total", std::to_string(stats.processing_seconds.load()));
+    family("livgo_job_runs_total", "counter", "Finished job runs by outcome.");
+    sample("livgo_job_runs_total{outcome=\"completed\"}", std::to_string(stats.runs_completed.load()));
+    sample("livgo_job_runs_total{outcome=\"failed\"}", std::to_string(stats.runs_failed.load()));
+    sample("livgo_job_runs_total{outcome=\"canceled\"}", std::to_string(stats.runs_canceled.load()));
+    family("livgo_upload_bytes_total", "counter", "Bytes of uploaded files received.");
+    sample("livgo_upload_bytes_total", std::to_string(c_.metrics.upload_bytes.load()));
+    family("livgo_http_responses_total", "counter", "HTTP responses by status code.");
     {
       std::lock_guard lock(c_.metrics.mutex);
       for (const auto& [code, n] : c_.metrics.responses_by_status) {
-        line("livgo_http_responses_total{code=\"" + std::to_string(code) + "\"} " + std::to_string(n));
+        sample("livgo_http_responses_total{code=\"" + std::to_string(code) + "\"}", std::to_string(n));
       }
     }
     res.set_content(out, "text/plain; version=0.0.4");
@@ -387,8 +385,7 @@ class Routes {
     if (name.empty()) name = upload.files.empty() ? "job" : upload.files.front().name;
     const Job job = c_.store.create(name, request, initial, unix_now());
     const JobPaths paths(c_.options.data_dir, job.id);
-    fs::create_directories(c_.options.data_dir + "/jobs", ec);
-    fs::rename(staging, paths.dir, ec);
+    fs::rename(staging, paths.dir, ec);  // DATA/jobs exists since the service started
     if (ec) {
       c_.store.remove(job.id);
       return discard(500, "cannot store the upload");
@@ -471,7 +468,7 @@ class Routes {
         return send_error(res, 409, "job " + job.id + " is " + std::string(state_name(job.state)) + ", not uploading");
       }
       if (job.request.files.empty()) return send_error(res, 400, "no files uploaded");
-      c_.store.requeue(job.id, true);
+      c_.store.requeue(job.id);
       c_.pool.notify();
       send_json(res, 200, to_json(*c_.store.get(job.id), unix_now()));
     });
@@ -528,7 +525,7 @@ class Routes {
       std::error_code ec;
       fs::remove_all(paths.output, ec);
       fs::remove(paths.zip, ec);
-      c_.store.requeue(job.id, true);
+      c_.store.requeue(job.id);
       c_.pool.notify();
       send_json(res, 200, to_json(*c_.store.get(job.id), unix_now()));
     });

@@ -14,7 +14,8 @@ namespace fs = std::filesystem;
 namespace livgo::server {
 
 JobPaths::JobPaths(const std::string& data_dir, const std::string& id)
-    : dir(data_dir + "/jobs/" + id),
+    : data(data_dir),
+      dir(data_dir + "/jobs/" + id),
       inputs(dir + "/inputs"),
       output(dir + "/output"),
       config(dir + "/config.yaml"),

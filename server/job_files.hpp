@@ -16,7 +16,10 @@ namespace livgo::server {
 
 struct JobPaths {
   JobPaths(const std::string& data_dir, const std::string& id);
-  std::string dir, inputs, output, config, zip, log;
+  std::string data, dir, inputs, output, config, zip, log;
+  // What to cut out of anything users read (messages, logs, stats.json): the server's folders,
+  // so job files appear by their own names.
+  std::vector<std::string> server_prefixes() const { return {inputs + "/", dir + "/", data + "/"}; }
 };
 
 // The upload's file name if it is safe to store as is: 1-128 characters of letters, digits,

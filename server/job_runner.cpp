@@ -42,7 +42,7 @@ JobOutcome JobRunner::run(const Job& job, const CancelToken& cancel, const Progr
   const JobPaths paths(data_dir_, job.id);
   // Users see messages and the log: job folders appear as relative names, nothing else of
   // the server's disk.
-  const std::vector<std::string> scrub = {paths.inputs + "/", paths.dir + "/", data_dir_ + "/"};
+  const std::vector<std::string> scrub = paths.server_prefixes();
   JobOutcome outcome;
   std::optional<ThreadLogFile> log;
   try {
@@ -118,6 +118,7 @@ JobOutcome JobRunner::run_checked(const Job& job, const CancelToken& cancel, con
   request.output_dir = paths.output;
   request.replace_existing = true;  // a rerun replaces an interrupted or earlier result
   request.config_yaml = config.yaml;
+  request.hidden_path_prefixes = paths.server_prefixes();
 
   Progress pipeline_progress([&](double fraction, std::string_view stage) {
     progress(std::min(99.0, 99.0 * fraction), std::string(stage));

@@ -194,17 +194,15 @@ void JobStore::finish(const std::string& id, JobState state, const std::string& 
   write(job);
 }
 
-bool JobStore::requeue(const std::string& id, bool reset_progress) {
+bool JobStore::requeue(const std::string& id) {
   std::lock_guard lock(mutex_);
   const auto it = jobs_.find(id);
   if (it == jobs_.end()) return false;
   Job& job = it->second;
   if (!is_finished(job.state) && job.state != JobState::uploading) return false;
   job.state = JobState::queued;
-  if (reset_progress) {
-    job.progress = 0.0;
-    job.stage.clear();
-  }
+  job.progress = 0.0;
+  job.stage.clear();
   job.started_at = job.finished_at = 0.0;
   job.error.clear();
   job.summary_json.clear();

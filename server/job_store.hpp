@@ -36,7 +36,7 @@ class JobStore {
   void finish(const std::string& id, JobState state, const std::string& error,
               const std::string& summary_json, double now);
   // uploading/finished -> queued, progress 0 (a new run). False when the job cannot be queued.
-  bool requeue(const std::string& id, bool reset_progress);
+  bool requeue(const std::string& id);
   void set_files(const std::string& id, const std::vector<InputFile>& files);
   void remove(const std::string& id);
 

@@ -74,7 +74,11 @@ void WorkerPool::loop() {
       std::lock_guard lock(mutex_);
       shutting_down = stopping_;
     }
-    stats_.processing_seconds.store(stats_.processing_seconds.load() + (unix_now() - started));
+    // Workers finish concurrently: add by compare-and-swap (no fetch_add for double in C++17).
+    const double seconds = unix_now() - started;
+    for (double total = stats_.processing_seconds.load();
+         !stats_.processing_seconds.compare_exchange_weak(total, total + seconds);) {
+    }
     if (shutting_down && outcome.state == JobState::canceled) {
       // Interrupted by the shutdown, not by a user: run again on the next start.
       spdlog::info("worker: job {} interrupted by shutdown, back in the queue", job->id);

@@ -1,7 +1,6 @@
 // `livgo serve --data DIR [--bind ADDR] [--port N] [--token T] [--workers N] ...`: the mapping
 // service (HTTP API + web UI) until SIGINT/SIGTERM. Running jobs interrupted by the stop are
 // queued again at the next start.
-#include <pthread.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 
@@ -11,11 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <thread>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/program_options.hpp"
+#include "app/signal_watcher.hpp"
 #include "core/error.hpp"
 #include "server/service.hpp"
 
@@ -77,38 +76,30 @@ void register_serve_command(CLI::App& app) {
     options.max_upload_bytes = static_cast<unsigned long long>(args->max_upload_mb * 1024.0 * 1024.0);
     options.version = LIVGO_VERSION;
 
-    // Signals go to one thread that stops the server; every other thread blocks them.
-    sigset_t signals;
-    sigemptyset(&signals);
-    sigaddset(&signals, SIGINT);
-    sigaddset(&signals, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &signals, nullptr);
     signal(SIGPIPE, SIG_IGN);  // a client gone mid-download is not fatal
-
+    // Before the service starts its threads, so that they leave the signals to the watcher.
+    std::atomic<server::Service*> running{nullptr};
+    std::atomic<bool> stop_requested{false};
+    SignalWatcher signals([&](int) {
+      stop_requested = true;
+      if (server::Service* s = running.load()) {
+        spdlog::info("serve: stopping (running jobs are queued again at the next start)");
+        s->stop();
+      }
+    });
     server::Service service(options, [](const std::string& file, const std::vector<std::string>& overrides) {
       ProgramOptions program = load_program_options(file, overrides);
       return server::LoadedConfig{program.map, to_yaml(program)};
     });
     const int port = service.bind();
-    std::atomic<bool> done{false};
-    std::thread signal_thread([&] {
-      const timespec wait{0, 200 * 1000 * 1000};
-      while (!done) {
-        const int sig = sigtimedwait(&signals, nullptr, &wait);
-        if (sig == SIGINT || sig == SIGTERM) {
-          spdlog::info("serve: signal {}, stopping (running jobs are queued again at the next start)", sig);
-          service.stop();
-          return;
-        }
-      }
-    });
+    running = &service;
+    if (stop_requested) return;  // a signal during start-up
     if (!args->port_file.empty()) write_port_file(args->port_file, port);
     std::printf("livgo serve: listening on http://%s:%d (data %s, %zu worker(s)%s)\n", options.bind.c_str(), port,
                 options.data_dir.c_str(), options.workers, options.token.empty() ? ", no token" : ", token required");
     std::fflush(stdout);
     service.run();
-    done = true;
-    signal_thread.join();
+    running = nullptr;  // the watcher outlives the service
   });
 }
 

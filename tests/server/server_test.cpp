@@ -141,6 +141,17 @@ TEST(Server, UploadRunsToCompletionAndAssetsMatchLivgoMap) {
   ASSERT_TRUE(zip && zip->status == 200);
   EXPECT_EQ(zip->body.substr(0, 2), "PK");
 
+  // No product shows where the server keeps its files (stats.json and run.log name inputs).
+  for (const auto& a : assets["assets"]) {
+    const std::string name = a["name"];
+    if (name == "all.zip" || name == "map.ply") continue;
+    const auto body = c.Get("/api/v1/jobs/" + id + "/assets/" + name);
+    ASSERT_TRUE(body && body->status == 200) << name;
+    EXPECT_EQ(body->body.find(data), std::string::npos) << name << " shows a server path";
+  }
+  EXPECT_NE(c.Get("/api/v1/jobs/" + id + "/assets/stats.json")->body.find("\"input\": \"log.bag\""),
+            std::string::npos);
+
   // The log, incrementally; no server path in it.
   const auto log = json_of(c.Get("/api/v1/jobs/" + id + "/log?since=0"));
   ASSERT_GT(log["lines"].size(), 2u);
@@ -221,10 +232,10 @@ TEST(Server, RestartOfTheServerMidJobRequeuesAndCompletes) {
   EXPECT_EQ(job["status"]["name"], "completed") << job.dump() << server.log();
   EXPECT_EQ(job["attempts"], 2);
   ASSERT_FALSE(progress.empty());
-  // The progress a client saw before the crash is not taken back.
-  EXPECT_GE(progress.front(), 0.0);
+  // The progress a client saw before the crash is not taken back (less the last percent, which
+  // the store may not have written yet when the process died).
+  EXPECT_GE(progress.front(), progress_before - 1.0);
   EXPECT_TRUE(std::is_sorted(progress.begin(), progress.end()));
-  (void)progress_before;
   EXPECT_EQ(c.Get("/api/v1/jobs/" + id + "/assets/map.ply")->status, 200);
 }
 

@@ -94,8 +94,8 @@ TEST(JobStore, PersistsOrdersAndRequeuesInterruptedJobs) {
   EXPECT_EQ(store.get(first)->progress, 100.0);
   EXPECT_EQ(store.expired(211.0, 0.0), std::vector<std::string>{first});
   EXPECT_TRUE(store.expired(209.0, 0.0).empty());
-  EXPECT_FALSE(store.requeue(second, true)) << "a queued job is not re-queued";
-  EXPECT_TRUE(store.requeue(first, true));
+  EXPECT_FALSE(store.requeue(second)) << "a queued job is not re-queued";
+  EXPECT_TRUE(store.requeue(first));
   EXPECT_EQ(store.get(first)->progress, 0.0);
   store.remove(first);
   EXPECT_FALSE(store.get(first));
