@@ -95,8 +95,9 @@ struct RosbagSource::Impl {
   struct Pending {
     std::string topic;
     ros::Time bag_time;
-    bool image = false;
-    std::future<Converted> result;
+    Converted done;                  // converted in read()
+    std::future<Converted> decoding;  // or still decoding (images)
+    bool image() const { return decoding.valid(); }
   };
   std::deque<Pending> ahead;
   size_t images_ahead = 0;
@@ -227,8 +228,7 @@ RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstan
   } else if (type == "sensor_msgs/CompressedImage") {
     // Deserialised here (rosbag is not thread-safe), decoded on a worker.
     if (auto msg = instantiate<sensor_msgs::CompressedImage>(m, notes, detail)) {
-      p.image = true;
-      p.result = std::async(std::launch::async, [msg, offset] {
+      p.decoding = std::async(std::launch::async, [msg, offset] {
         Converted out;
         try {
           out.data = wrap(image_from_compressed(*msg, offset, out.notes));
@@ -261,15 +261,13 @@ RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstan
   } else {
     notes.rejected = "unsupported message type " + type;
   }
-  std::promise<Converted> ready;
-  ready.set_value(std::move(c));
-  p.result = ready.get_future();
+  p.done = std::move(c);
   return p;
 }
 
 std::optional<SensorMessage> RosbagSource::Impl::finish(Pending& p) {
   const double offset = options.time.bag_to_gps_s;
-  Converted c = p.result.get();
+  Converted c = p.image() ? p.decoding.get() : std::move(p.done);
   auto& notes = c.notes;
   auto& data = c.data;
   const std::string& topic = p.topic;
@@ -374,7 +372,7 @@ std::optional<SensorMessage> RosbagSource::next() {
           break;
         }
         s.ahead.push_back(s.read(*s.it));
-        if (s.ahead.back().image) ++s.images_ahead;
+        if (s.ahead.back().image()) ++s.images_ahead;
         ++s.it;
       } catch (const std::exception& e) {
         // Usually a corrupt chunk: rosbag cannot resynchronise inside a chunk, so the rest of
@@ -388,7 +386,7 @@ std::optional<SensorMessage> RosbagSource::next() {
     if (s.ahead.empty()) return std::nullopt;
     Impl::Pending p = std::move(s.ahead.front());
     s.ahead.pop_front();
-    if (p.image) --s.images_ahead;
+    if (p.image()) --s.images_ahead;
     if (auto out = s.finish(p)) return out;
   }
 }

@@ -1,5 +1,6 @@
 #include "pipeline/map_accumulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace livgo::pipeline {
@@ -20,6 +21,7 @@ uint64_t voxel_key(const Eigen::Vector3f& p, double voxel) {
 
 void MapAccumulator::add(const std::vector<Eigen::Vector3f>& points,
                          const std::vector<float>& intensities, double gps_time) {
+  const size_t first = points_.size();
   for (size_t i = 0; i < points.size() && !full(); ++i) {
     if (!points[i].allFinite()) continue;
     if (voxel_m_ > 0.0) {
@@ -27,8 +29,18 @@ void MapAccumulator::add(const std::vector<Eigen::Vector3f>& points,
     }
     points_.push_back(points[i]);
     intensities_.push_back(i < intensities.size() ? intensities[i] : 0.f);
-    times_.push_back(gps_time);
   }
+  if (points_.size() > first) frame_starts_.emplace_back(first, gps_time);
+}
+
+std::vector<double> MapAccumulator::times() const {
+  std::vector<double> out(points_.size(), 0.0);
+  for (size_t f = 0; f < frame_starts_.size(); ++f) {
+    const size_t end = f + 1 < frame_starts_.size() ? frame_starts_[f + 1].first : points_.size();
+    std::fill(out.begin() + static_cast<std::ptrdiff_t>(frame_starts_[f].first),
+              out.begin() + static_cast<std::ptrdiff_t>(end), frame_starts_[f].second);
+  }
+  return out;
 }
 
 }  // namespace livgo::pipeline

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 namespace livgo::pipeline {
@@ -17,7 +18,9 @@ class MapAccumulator {
            double gps_time);
   const std::vector<Eigen::Vector3f>& points() const { return points_; }
   const std::vector<float>& intensities() const { return intensities_; }
-  const std::vector<double>& times() const { return times_; }
+  // One time per point, expanded from one per frame (points arrive frame by frame, so memory
+  // per point stays at position + intensity).
+  std::vector<double> times() const;
   bool full() const { return points_.size() >= max_points_; }
 
  private:
@@ -26,7 +29,7 @@ class MapAccumulator {
   std::unordered_set<uint64_t> occupied_;
   std::vector<Eigen::Vector3f> points_;
   std::vector<float> intensities_;
-  std::vector<double> times_;
+  std::vector<std::pair<size_t, double>> frame_starts_;  // first point index, time
 };
 
 }  // namespace livgo::pipeline

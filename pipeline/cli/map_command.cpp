@@ -1,22 +1,19 @@
 // `livgo map --config F --bag B [--obs F --nav F ...] -o OUT`: a trajectory and a point map
 // from a log; with gnss.enable, georeferenced by the tightly coupled GNSS fusion.
-#include <pthread.h>
-#include <signal.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <sstream>
-#include <thread>
 
 #include "app/cli.hpp"
 #include "app/commands.hpp"
 #include "app/program_options.hpp"
+#include "app/signal_watcher.hpp"
 #include "pipeline/map_pipeline.hpp"
 
 namespace livgo::cli {
@@ -84,40 +81,6 @@ class ProgressDisplay {
   int last_decile_ = -1;
 };
 
-// The first Ctrl-C (or SIGTERM) cancels the run, which then writes what it mapped; a second one
-// ends the process at once. Signals are taken by one thread that blocks for them; every other
-// thread (the estimator's included) keeps them blocked.
-class InterruptWatcher {
- public:
-  explicit InterruptWatcher(CancelToken& cancel) {
-    sigemptyset(&signals_);
-    sigaddset(&signals_, SIGINT);
-    sigaddset(&signals_, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &signals_, &previous_);
-    thread_ = std::thread([this, &cancel] {
-      const timespec wait{0, 100 * 1000 * 1000};
-      bool once = false;
-      while (!done_) {
-        if (sigtimedwait(&signals_, nullptr, &wait) <= 0) continue;
-        if (once) _exit(130);
-        once = true;
-        spdlog::warn("interrupted: writing what was mapped so far (press Ctrl-C again to abort)");
-        cancel.cancel();
-      }
-    });
-  }
-  ~InterruptWatcher() {
-    done_ = true;
-    thread_.join();
-    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
-  }
-
- private:
-  sigset_t signals_{}, previous_{};
-  std::atomic<bool> done_{false};
-  std::thread thread_;
-};
-
 }  // namespace
 
 void register_map_command(CLI::App& app) {
@@ -155,7 +118,13 @@ void register_map_command(CLI::App& app) {
     CancelToken cancel;
     pipeline::MapSummary s;
     try {
-      InterruptWatcher watcher(cancel);
+      // The first Ctrl-C cancels the run, which then writes what it mapped; a second one ends
+      // the process at once.
+      SignalWatcher signals([&cancel](int count) {
+        if (count > 1) _exit(130);
+        spdlog::warn("interrupted: writing what was mapped so far (press Ctrl-C again to abort)");
+        cancel.cancel();
+      });
       s = pipeline::run_map(request, options.map, progress, cancel);
     } catch (...) {
       display.finish();  // the error line starts on a line of its own
