@@ -20,6 +20,7 @@ rig:
     gnss_fix: /ublox_driver/receiver_lla
   time:
     bag_to_gps_s: 18
+    gnss_header_clock: gps  # ublox_driver stamps receiver_lla and iono_params in GPS time
   imu:
     gyro_noise: 0.00024
     accel_noise: 0.002

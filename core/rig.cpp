@@ -17,7 +17,12 @@ void RigTopics::bind(ConfigSection& s) {
   s.field("gnss_fix", gnss_fix);
 }
 
-void RigTime::bind(ConfigSection& s) { s.field("bag_to_gps_s", bag_to_gps_s); }
+void RigTime::bind(ConfigSection& s) {
+  s.field("bag_to_gps_s", bag_to_gps_s);
+  s.field("gnss_header_clock", gnss_header_clock,
+          EnumNames<GnssHeaderClock>{{"recorder", GnssHeaderClock::recorder},
+                                     {"gps", GnssHeaderClock::gps}});
+}
 
 void RigImu::bind(ConfigSection& s) {
   s.field("gyro_noise", gyro_noise);

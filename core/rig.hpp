@@ -26,9 +26,16 @@ struct RigTopics {
   void bind(ConfigSection& s);
 };
 
+// The clock of the header stamps of NavSatFix and gnss_comm's iono messages. Drivers that
+// publish in ROS time (nmea_navsat_driver, the simulator) stamp them in the recorder's clock,
+// like every other topic; ublox_driver (M3DGR, GVINS) stamps them with the receiver's GPS time
+// counted from the Unix epoch, to which bag_to_gps_s must not be added.
+enum class GnssHeaderClock { recorder, gps };
+
 struct RigTime {
   // Bag stamps (UTC or the recorder's clock) + this = GPS time. M3DGR: 18 s.
   double bag_to_gps_s = 18.0;
+  GnssHeaderClock gnss_header_clock = GnssHeaderClock::recorder;
   void bind(ConfigSection& s);
 };
 

@@ -16,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "ingest/ros_conversions.hpp"
+#include "ingest/ros_wire_check.hpp"
 
 namespace livgo::ingest {
 
@@ -83,6 +84,11 @@ struct RosbagSource::Impl {
   std::size_t corrupt_messages = 0;
   SourceSummary summary;
   std::map<std::string, std::string> type_of;  // every topic of the bag
+  // Per message type: the wire layout from the bag's definition (empty: could not be parsed,
+  // said once in the log, messages then deserialised unchecked).
+  std::map<std::string, std::optional<RosWireLayout>> layouts;
+  std::vector<uint8_t> buffer;  // one message's bytes, reused
+  const RosWireLayout* layout_of(const rosbag::MessageInstance& m);
 
   // A message read from the bag whose conversion may still be running: JPEG/PNG decoding, most
   // of a camera bag's cost, runs on worker threads while the bag reading goes on; results are
@@ -138,6 +144,68 @@ void RosbagSource::Impl::check_topics(std::vector<std::string>& readable) {
   }
 }
 
+namespace {
+
+constexpr const char* kCorrupt = "corrupt bag data (does not deserialize)";
+
+// The message's bytes, checked against the bag's definition of its type before ROS sizes any
+// array from them (ros_wire_check.hpp), then deserialised. `layout` null: no check possible.
+template <class Message>
+boost::shared_ptr<Message> instantiate(const rosbag::MessageInstance& m,
+                                       const RosWireLayout* layout, std::vector<uint8_t>& buffer,
+                                       ConversionNotes& notes, std::string& detail) {
+  const std::string& md5 = m.getMD5Sum();
+  if (md5 != "*" && md5 != ros::message_traits::md5sum<Message>()) {
+    notes.rejected = "md5sum differs from the known type";
+    return nullptr;
+  }
+  try {
+    buffer.resize(m.size());
+    ros::serialization::OStream out(buffer.data(), static_cast<uint32_t>(buffer.size()));
+    m.write(out);
+    if (layout) {
+      if (auto why = layout->check(buffer.data(), buffer.size())) {
+        notes.rejected = kCorrupt;
+        detail = *why;
+        return nullptr;
+      }
+    }
+    auto msg = boost::make_shared<Message>();
+    ros::serialization::IStream in(buffer.data(), static_cast<uint32_t>(buffer.size()));
+    ros::serialization::deserialize(in, *msg);
+    return msg;
+  } catch (const std::bad_alloc&) {
+    notes.rejected = kCorrupt;
+    detail = "length fields too large";
+  } catch (const std::exception& e) {
+    notes.rejected = kCorrupt;
+    detail = e.what();
+  }
+  return nullptr;
+}
+
+template <class T>
+std::optional<SensorData> wrap(std::optional<T> value) {
+  if (!value) return std::nullopt;
+  return SensorData(std::move(*value));
+}
+
+}  // namespace
+
+const RosWireLayout* RosbagSource::Impl::layout_of(const rosbag::MessageInstance& m) {
+  const std::string& type = m.getDataType();
+  auto found = layouts.find(type);
+  if (found == layouts.end()) {
+    std::string error;
+    found = layouts.emplace(type, RosWireLayout::parse(type, m.getMessageDefinition(), &error))
+                .first;
+    if (!found->second) {
+      spdlog::warn("{}: {}; its messages are read without the length check", path, error);
+    }
+  }
+  return found->second ? &*found->second : nullptr;
+}
+
 void RosbagSource::Impl::detect_unit() {
   if (options.accel_unit != AccelUnit::automatic) {
     unit = options.accel_unit;
@@ -150,7 +218,9 @@ void RosbagSource::Impl::detect_unit() {
     rosbag::View imu_view(bag, rosbag::TopicQuery(options.topics.imu));
     for (const rosbag::MessageInstance& m : imu_view) {
       if (static_cast<int>(samples.size()) >= options.accel_detect_samples) break;
-      const auto msg = m.instantiate<sensor_msgs::Imu>();
+      ConversionNotes notes;
+      std::string detail;
+      const auto msg = instantiate<sensor_msgs::Imu>(m, layout_of(m), buffer, notes, detail);
       if (!msg) break;
       const auto& a = msg->linear_acceleration;
       samples.emplace_back(a.x, a.y, a.z);
@@ -172,40 +242,13 @@ void RosbagSource::Impl::detect_unit() {
   accel_scale_value = accel_scale(unit);
 }
 
-namespace {
-
-constexpr const char* kCorrupt = "corrupt bag data (does not deserialize)";
-
-template <class Message>
-boost::shared_ptr<Message> instantiate(const rosbag::MessageInstance& m, ConversionNotes& notes,
-                                       std::string& detail) {
-  boost::shared_ptr<Message> msg;
-  try {
-    msg = m.instantiate<Message>();
-  } catch (const std::bad_alloc&) {
-    notes.rejected = kCorrupt;
-    detail = "length fields too large";
-    return nullptr;
-  } catch (const std::exception& e) {
-    notes.rejected = kCorrupt;
-    detail = e.what();
-    return nullptr;
-  }
-  if (!msg && notes.rejected.empty()) notes.rejected = "md5sum differs from the known type";
-  return msg;
-}
-
-template <class T>
-std::optional<SensorData> wrap(std::optional<T> value) {
-  if (!value) return std::nullopt;
-  return SensorData(std::move(*value));
-}
-
-}  // namespace
 
 RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstance& m) {
   const std::string& type = m.getDataType();
   const double offset = options.time.bag_to_gps_s;
+  // NavSatFix and iono stamps already in GPS time (ublox_driver) take no offset.
+  const double gnss_header_offset =
+      options.time.gnss_header_clock == GnssHeaderClock::gps ? 0.0 : offset;
   Pending p;
   p.topic = m.getTopic();
   p.bag_time = m.getTime();
@@ -214,20 +257,20 @@ RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstan
   auto& detail = c.detail;
   auto& data = c.data;
   if (type == "sensor_msgs/Imu") {
-    if (auto msg = instantiate<sensor_msgs::Imu>(m, notes, detail))
+    if (auto msg = instantiate<sensor_msgs::Imu>(m, layout_of(m), buffer, notes, detail))
       data = wrap(imu_from_ros(*msg, offset, accel_scale_value, notes));
   } else if (type == "livox_ros_driver/CustomMsg") {
-    if (auto msg = instantiate<livox_ros_driver::CustomMsg>(m, notes, detail))
+    if (auto msg = instantiate<livox_ros_driver::CustomMsg>(m, layout_of(m), buffer, notes, detail))
       data = wrap(lidar_from_livox(*msg, offset, notes));
   } else if (type == "livox_ros_driver2/CustomMsg") {
-    if (auto msg = instantiate<livox_ros_driver2::CustomMsg>(m, notes, detail))
+    if (auto msg = instantiate<livox_ros_driver2::CustomMsg>(m, layout_of(m), buffer, notes, detail))
       data = wrap(lidar_from_livox(*msg, offset, notes));
   } else if (type == "sensor_msgs/PointCloud2") {
-    if (auto msg = instantiate<sensor_msgs::PointCloud2>(m, notes, detail))
+    if (auto msg = instantiate<sensor_msgs::PointCloud2>(m, layout_of(m), buffer, notes, detail))
       data = wrap(lidar_from_pointcloud2(*msg, offset, notes));
   } else if (type == "sensor_msgs/CompressedImage") {
     // Deserialised here (rosbag is not thread-safe), decoded on a worker.
-    if (auto msg = instantiate<sensor_msgs::CompressedImage>(m, notes, detail)) {
+    if (auto msg = instantiate<sensor_msgs::CompressedImage>(m, layout_of(m), buffer, notes, detail)) {
       p.decoding = std::async(std::launch::async, [msg, offset] {
         Converted out;
         try {
@@ -241,23 +284,23 @@ RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstan
       return p;
     }
   } else if (type == "sensor_msgs/Image") {
-    if (auto msg = instantiate<sensor_msgs::Image>(m, notes, detail))
+    if (auto msg = instantiate<sensor_msgs::Image>(m, layout_of(m), buffer, notes, detail))
       data = wrap(image_from_ros(*msg, offset, notes));
   } else if (type == "gnss_comm/GnssMeasMsg") {
-    if (auto msg = instantiate<gnss_comm::GnssMeasMsg>(m, notes, detail))
+    if (auto msg = instantiate<gnss_comm::GnssMeasMsg>(m, layout_of(m), buffer, notes, detail))
       data = wrap(epoch_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/GnssEphemMsg") {
-    if (auto msg = instantiate<gnss_comm::GnssEphemMsg>(m, notes, detail))
+    if (auto msg = instantiate<gnss_comm::GnssEphemMsg>(m, layout_of(m), buffer, notes, detail))
       data = wrap(ephemeris_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/GnssGloEphemMsg") {
-    if (auto msg = instantiate<gnss_comm::GnssGloEphemMsg>(m, notes, detail))
+    if (auto msg = instantiate<gnss_comm::GnssGloEphemMsg>(m, layout_of(m), buffer, notes, detail))
       data = wrap(glonass_ephemeris_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/StampedFloat64Array") {
-    if (auto msg = instantiate<gnss_comm::StampedFloat64Array>(m, notes, detail))
-      data = wrap(iono_from_gnss_comm(*msg, offset, notes));
+    if (auto msg = instantiate<gnss_comm::StampedFloat64Array>(m, layout_of(m), buffer, notes, detail))
+      data = wrap(iono_from_gnss_comm(*msg, gnss_header_offset, notes));
   } else if (type == "sensor_msgs/NavSatFix") {
-    if (auto msg = instantiate<sensor_msgs::NavSatFix>(m, notes, detail))
-      data = wrap(fix_from_ros(*msg, offset, notes));
+    if (auto msg = instantiate<sensor_msgs::NavSatFix>(m, layout_of(m), buffer, notes, detail))
+      data = wrap(fix_from_ros(*msg, gnss_header_offset, notes));
   } else {
     notes.rejected = "unsupported message type " + type;
   }

@@ -294,6 +294,38 @@ TEST(RosbagSource, BagToGpsOffsetIsApplied) {
   EXPECT_EQ(messages[0].t, s.t0.add_ns(250'000'000));
 }
 
+// ublox_driver stamps receiver_lla and iono_params with GPS time from the Unix epoch: with
+// rig.time.gnss_header_clock = gps they take no bag_to_gps_s, everything else still does.
+TEST(RosbagSource, GpsStampedFixAndIonoTakeNoOffset) {
+  const Sample s;
+  const auto path = (fresh_dir("gps_stamps") / "ublox.bag").string();
+  const RigTopics topics;
+  {
+    rosmsg::BagWriter w(path);
+    w.write_imu(topics.imu, s.imu, s.stamp);
+    w.write_iono(topics.gnss_iono, s.iono, rosmsg::ros_stamp_from_gpst(s.t0));
+    w.write_navsatfix(topics.gnss_fix, 31.02, 121.43, 12.5, rosmsg::ros_stamp_from_gpst(s.t0), 2,
+                      1);
+  }
+  for (const GnssHeaderClock clock : {GnssHeaderClock::gps, GnssHeaderClock::recorder}) {
+    RosbagSourceOptions options = options_for(topics);
+    options.time.gnss_header_clock = clock;
+    RosbagSource source(path, options);
+    const auto messages = read_all(source);
+    const auto imus = all_of<ImuSample>(messages);
+    const auto ionos = all_of<IonoParameters>(messages);
+    const auto fixes = all_of<NavSatFix>(messages);
+    ASSERT_EQ(imus.size(), 1u);
+    ASSERT_EQ(ionos.size(), 1u);
+    ASSERT_EQ(fixes.size(), 1u);
+    EXPECT_EQ(imus[0].t, s.t0);
+    // Read as a recorder stamp, a GPS stamp lands bag_to_gps_s (18 s) late.
+    const Time expected = clock == GnssHeaderClock::gps ? s.t0 : s.t0.add_seconds(18.0);
+    EXPECT_EQ(ionos[0].t, expected);
+    EXPECT_EQ(fixes[0].t, expected);
+  }
+}
+
 TEST(RosbagSource, LivoxDriver2AndPointCloud2RoundTrip) {
   const Sample s;
   const auto path = (fresh_dir("lidar") / "lidar.bag").string();
@@ -524,6 +556,7 @@ TEST(Presets, M3dgrRigsLoadWithTheirTopics) {
   EXPECT_EQ(a.topics.camera, "/camera/color/image_raw/compressed");
   EXPECT_EQ(a.topics.gnss_meas, "/ublox_driver/range_meas");
   EXPECT_EQ(a.time.bag_to_gps_s, 18.0);
+  EXPECT_EQ(a.time.gnss_header_clock, GnssHeaderClock::gps);  // ublox_driver
   EXPECT_EQ(a.lidar.imu_T_lidar(0, 3), 0.04165);
   const Eigen::Matrix3d rotation = a.camera.imu_T_camera.topLeftCorner<3, 3>();
   EXPECT_NEAR(rotation.determinant(), 1.0, 1e-5);
