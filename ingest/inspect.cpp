@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/rtklib/navigation.hpp"
+#include "ingest/checked_message_reader.hpp"
 #include "ingest/rinex_source.hpp"
 #include "ingest/ros_conversions.hpp"
 #include "ingest/ubx_source.hpp"
@@ -72,6 +73,21 @@ void count_ephemeris(SourceReport& r, const SensorData& data, std::set<std::stri
   }
 }
 
+// The bag read as the pipeline reads it: the source's per-topic counts and warnings.
+void decode_bag(const std::string& path, const RosbagSourceOptions& options, SourceReport& r) {
+  RosbagSource source(path, options);
+  while (source.next()) {
+  }
+  const SourceSummary& summary = source.summary();
+  for (TopicStats& t : r.topics) {
+    const auto found = summary.topics.find(t.topic);
+    if (found != summary.topics.end()) t.decoded = found->second;
+  }
+  for (const std::string& e : summary.errors) {
+    if (std::find(r.errors.begin(), r.errors.end(), e) == r.errors.end()) r.errors.push_back(e);
+  }
+}
+
 SourceReport inspect_bag(const std::string& path, const InspectOptions& options,
                          std::set<std::string>& covered) {
   SourceReport r;
@@ -88,6 +104,7 @@ SourceReport inspect_bag(const std::string& path, const InspectOptions& options,
     throw InputError(path, std::string("not a readable ROS1 bag: ") + e.what());
   }
   std::map<std::string, TopicAccumulator> topics;
+  CheckedMessageReader reader(path);
   try {
     rosbag::View view(bag);
     for (const rosbag::MessageInstance& m : view) {
@@ -101,16 +118,16 @@ SourceReport inspect_bag(const std::string& path, const InspectOptions& options,
       ConversionNotes notes;
       const std::string& type = m.getDataType();
       if (type == "gnss_comm/GnssMeasMsg") {
-        if (auto msg = m.instantiate<gnss_comm::GnssMeasMsg>()) {
+        if (auto msg = reader.read<gnss_comm::GnssMeasMsg>(m)) {
           if (auto epoch = epoch_from_gnss_comm(*msg, notes)) add_epoch(r.gnss, *epoch);
         }
       } else if (type == "gnss_comm/GnssEphemMsg") {
-        if (auto msg = m.instantiate<gnss_comm::GnssEphemMsg>()) {
+        if (auto msg = reader.read<gnss_comm::GnssEphemMsg>(m)) {
           if (auto eph = ephemeris_from_gnss_comm(*msg, notes))
             count_ephemeris(r, SensorData(*eph), covered);
         }
       } else if (type == "gnss_comm/GnssGloEphemMsg") {
-        if (auto msg = m.instantiate<gnss_comm::GnssGloEphemMsg>()) {
+        if (auto msg = reader.read<gnss_comm::GnssGloEphemMsg>(m)) {
           if (auto eph = glonass_ephemeris_from_gnss_comm(*msg, notes))
             count_ephemeris(r, SensorData(*eph), covered);
         }
@@ -121,6 +138,7 @@ SourceReport inspect_bag(const std::string& path, const InspectOptions& options,
                        ": corrupt ROS bag data, statistics cover the part before it: " + e.what());
   }
   for (auto& entry : topics) r.topics.push_back(entry.second.finish());
+  if (options.decode) decode_bag(path, *options.decode, r);
   return r;
 }
 
@@ -226,10 +244,11 @@ std::vector<SourceReport> inspect_files(const std::vector<std::string>& paths,
       } else if (r.format == "rosbag1") {
         rosbag::Bag bag(r.path, rosbag::bagmode::Read);
         rosbag::View view(bag);
+        CheckedMessageReader reader(r.path);
         for (const rosbag::MessageInstance& m : view) {
           if (m.getDataType() != "gnss_comm/GnssMeasMsg") continue;
           ConversionNotes notes;
-          if (auto msg = m.instantiate<gnss_comm::GnssMeasMsg>())
+          if (auto msg = reader.read<gnss_comm::GnssMeasMsg>(m))
             if (auto e = epoch_from_gnss_comm(*msg, notes)) count_in(*e);
         }
       }

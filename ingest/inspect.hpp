@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/rig.hpp"
+#include "ingest/rosbag_source.hpp"
 #include "ingest/source_summary.hpp"
 
 namespace livgo::ingest {
@@ -22,6 +23,9 @@ struct TopicStats {
   double end_gpst_s = 0.0;
   double rate_hz = 0.0;    // (count - 1) / span; 0 for fewer than two messages
   double max_gap_s = 0.0;  // largest interval between consecutive messages
+  // With InspectOptions::decode, for the topics `livgo map` reads: what decoding kept and
+  // dropped (the bag source's own counts).
+  std::optional<TopicSummary> decoded;
 };
 
 struct GnssStats {
@@ -52,6 +56,10 @@ struct SourceReport {
 
 struct InspectOptions {
   RigTime time;  // bag stamps -> GPS time
+  // Set: bags are also read as `livgo map` reads them (these topics, every payload decoded,
+  // corrupt and unusable messages counted), which costs a full read of the bag. Unset: sensor
+  // messages are only counted from the bag's index; GNSS messages are decoded either way.
+  std::optional<RosbagSourceOptions> decode;
 };
 
 // Throws InputError naming the file for a file of unknown format or one that cannot be read at

@@ -16,7 +16,7 @@
 
 #include "core/error.hpp"
 #include "ingest/ros_conversions.hpp"
-#include "ingest/ros_wire_check.hpp"
+#include "ingest/checked_message_reader.hpp"
 
 namespace livgo::ingest {
 
@@ -84,11 +84,7 @@ struct RosbagSource::Impl {
   std::size_t corrupt_messages = 0;
   SourceSummary summary;
   std::map<std::string, std::string> type_of;  // every topic of the bag
-  // Per message type: the wire layout from the bag's definition (empty: could not be parsed,
-  // said once in the log, messages then deserialised unchecked).
-  std::map<std::string, std::optional<RosWireLayout>> layouts;
-  std::vector<uint8_t> buffer;  // one message's bytes, reused
-  const RosWireLayout* layout_of(const rosbag::MessageInstance& m);
+  std::unique_ptr<CheckedMessageReader> reader;  // made when the path is known
 
   // A message read from the bag whose conversion may still be running: JPEG/PNG decoding, most
   // of a camera bag's cost, runs on worker threads while the bag reading goes on; results are
@@ -146,44 +142,6 @@ void RosbagSource::Impl::check_topics(std::vector<std::string>& readable) {
 
 namespace {
 
-constexpr const char* kCorrupt = "corrupt bag data (does not deserialize)";
-
-// The message's bytes, checked against the bag's definition of its type before ROS sizes any
-// array from them (ros_wire_check.hpp), then deserialised. `layout` null: no check possible.
-template <class Message>
-boost::shared_ptr<Message> instantiate(const rosbag::MessageInstance& m,
-                                       const RosWireLayout* layout, std::vector<uint8_t>& buffer,
-                                       ConversionNotes& notes, std::string& detail) {
-  const std::string& md5 = m.getMD5Sum();
-  if (md5 != "*" && md5 != ros::message_traits::md5sum<Message>()) {
-    notes.rejected = "md5sum differs from the known type";
-    return nullptr;
-  }
-  try {
-    buffer.resize(m.size());
-    ros::serialization::OStream out(buffer.data(), static_cast<uint32_t>(buffer.size()));
-    m.write(out);
-    if (layout) {
-      if (auto why = layout->check(buffer.data(), buffer.size())) {
-        notes.rejected = kCorrupt;
-        detail = *why;
-        return nullptr;
-      }
-    }
-    auto msg = boost::make_shared<Message>();
-    ros::serialization::IStream in(buffer.data(), static_cast<uint32_t>(buffer.size()));
-    ros::serialization::deserialize(in, *msg);
-    return msg;
-  } catch (const std::bad_alloc&) {
-    notes.rejected = kCorrupt;
-    detail = "length fields too large";
-  } catch (const std::exception& e) {
-    notes.rejected = kCorrupt;
-    detail = e.what();
-  }
-  return nullptr;
-}
-
 template <class T>
 std::optional<SensorData> wrap(std::optional<T> value) {
   if (!value) return std::nullopt;
@@ -191,20 +149,6 @@ std::optional<SensorData> wrap(std::optional<T> value) {
 }
 
 }  // namespace
-
-const RosWireLayout* RosbagSource::Impl::layout_of(const rosbag::MessageInstance& m) {
-  const std::string& type = m.getDataType();
-  auto found = layouts.find(type);
-  if (found == layouts.end()) {
-    std::string error;
-    found = layouts.emplace(type, RosWireLayout::parse(type, m.getMessageDefinition(), &error))
-                .first;
-    if (!found->second) {
-      spdlog::warn("{}: {}; its messages are read without the length check", path, error);
-    }
-  }
-  return found->second ? &*found->second : nullptr;
-}
 
 void RosbagSource::Impl::detect_unit() {
   if (options.accel_unit != AccelUnit::automatic) {
@@ -220,7 +164,7 @@ void RosbagSource::Impl::detect_unit() {
       if (static_cast<int>(samples.size()) >= options.accel_detect_samples) break;
       ConversionNotes notes;
       std::string detail;
-      const auto msg = instantiate<sensor_msgs::Imu>(m, layout_of(m), buffer, notes, detail);
+      const auto msg = reader->read<sensor_msgs::Imu>(m, notes, detail);
       if (!msg) break;
       const auto& a = msg->linear_acceleration;
       samples.emplace_back(a.x, a.y, a.z);
@@ -257,20 +201,20 @@ RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstan
   auto& detail = c.detail;
   auto& data = c.data;
   if (type == "sensor_msgs/Imu") {
-    if (auto msg = instantiate<sensor_msgs::Imu>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<sensor_msgs::Imu>(m, notes, detail))
       data = wrap(imu_from_ros(*msg, offset, accel_scale_value, notes));
   } else if (type == "livox_ros_driver/CustomMsg") {
-    if (auto msg = instantiate<livox_ros_driver::CustomMsg>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<livox_ros_driver::CustomMsg>(m, notes, detail))
       data = wrap(lidar_from_livox(*msg, offset, notes));
   } else if (type == "livox_ros_driver2/CustomMsg") {
-    if (auto msg = instantiate<livox_ros_driver2::CustomMsg>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<livox_ros_driver2::CustomMsg>(m, notes, detail))
       data = wrap(lidar_from_livox(*msg, offset, notes));
   } else if (type == "sensor_msgs/PointCloud2") {
-    if (auto msg = instantiate<sensor_msgs::PointCloud2>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<sensor_msgs::PointCloud2>(m, notes, detail))
       data = wrap(lidar_from_pointcloud2(*msg, offset, notes));
   } else if (type == "sensor_msgs/CompressedImage") {
     // Deserialised here (rosbag is not thread-safe), decoded on a worker.
-    if (auto msg = instantiate<sensor_msgs::CompressedImage>(m, layout_of(m), buffer, notes, detail)) {
+    if (auto msg = reader->read<sensor_msgs::CompressedImage>(m, notes, detail)) {
       p.decoding = std::async(std::launch::async, [msg, offset] {
         Converted out;
         try {
@@ -284,22 +228,22 @@ RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstan
       return p;
     }
   } else if (type == "sensor_msgs/Image") {
-    if (auto msg = instantiate<sensor_msgs::Image>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<sensor_msgs::Image>(m, notes, detail))
       data = wrap(image_from_ros(*msg, offset, notes));
   } else if (type == "gnss_comm/GnssMeasMsg") {
-    if (auto msg = instantiate<gnss_comm::GnssMeasMsg>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<gnss_comm::GnssMeasMsg>(m, notes, detail))
       data = wrap(epoch_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/GnssEphemMsg") {
-    if (auto msg = instantiate<gnss_comm::GnssEphemMsg>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<gnss_comm::GnssEphemMsg>(m, notes, detail))
       data = wrap(ephemeris_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/GnssGloEphemMsg") {
-    if (auto msg = instantiate<gnss_comm::GnssGloEphemMsg>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<gnss_comm::GnssGloEphemMsg>(m, notes, detail))
       data = wrap(glonass_ephemeris_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/StampedFloat64Array") {
-    if (auto msg = instantiate<gnss_comm::StampedFloat64Array>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<gnss_comm::StampedFloat64Array>(m, notes, detail))
       data = wrap(iono_from_gnss_comm(*msg, gnss_header_offset, notes));
   } else if (type == "sensor_msgs/NavSatFix") {
-    if (auto msg = instantiate<sensor_msgs::NavSatFix>(m, layout_of(m), buffer, notes, detail))
+    if (auto msg = reader->read<sensor_msgs::NavSatFix>(m, notes, detail))
       data = wrap(fix_from_ros(*msg, gnss_header_offset, notes));
   } else {
     notes.rejected = "unsupported message type " + type;
@@ -320,7 +264,7 @@ std::optional<SensorMessage> RosbagSource::Impl::finish(Pending& p) {
   for (const auto& [reason, n] : notes.removed) ts.removed[reason] += n;
   if (!data) {
     ++ts.dropped[notes.rejected.empty() ? "unusable" : notes.rejected];
-    if (notes.rejected == kCorrupt && ++corrupt_messages == 1) {
+    if (notes.rejected == kCorruptMessage && ++corrupt_messages == 1) {
       // Once per bag: the counts say how many more.
       const std::string what = path + ": corrupt data in " + topic + " at bag time " +
                                std::to_string(p.bag_time.toSec()) + " s (" + c.detail +
@@ -361,6 +305,7 @@ std::optional<SensorMessage> RosbagSource::Impl::finish(Pending& p) {
 RosbagSource::RosbagSource(const std::string& path, const RosbagSourceOptions& options)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
+  impl_->reader = std::make_unique<CheckedMessageReader>(path);
   impl_->options = options;
   impl_->summary.path = path;
   impl_->summary.format = "rosbag1";

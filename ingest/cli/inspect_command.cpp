@@ -20,6 +20,7 @@ namespace {
 struct InspectArgs {
   std::vector<std::string> files;
   bool json = false;
+  bool decode = false;
   ConfigArgs config;
 };
 
@@ -53,13 +54,20 @@ nlohmann::json report_json(const std::vector<ingest::SourceReport>& reports) {
     s["end_gpst_s"] = r.end_gpst_s ? nlohmann::json(*r.end_gpst_s) : nlohmann::json();
     nlohmann::json topics = nlohmann::json::array();
     for (const auto& t : r.topics) {
-      topics.push_back({{"topic", t.topic},
-                        {"type", t.type},
-                        {"count", t.count},
-                        {"rate_hz", t.rate_hz},
-                        {"start_gpst_s", t.start_gpst_s},
-                        {"end_gpst_s", t.end_gpst_s},
-                        {"max_gap_s", t.max_gap_s}});
+      nlohmann::json topic = {{"topic", t.topic},
+                              {"type", t.type},
+                              {"count", t.count},
+                              {"rate_hz", t.rate_hz},
+                              {"start_gpst_s", t.start_gpst_s},
+                              {"end_gpst_s", t.end_gpst_s},
+                              {"max_gap_s", t.max_gap_s}};
+      if (t.decoded) {
+        topic["decoded"] = {{"read", t.decoded->read},
+                            {"delivered", t.decoded->delivered},
+                            {"dropped", t.decoded->dropped},
+                            {"removed", t.decoded->removed}};
+      }
+      topics.push_back(topic);
     }
     s["topics"] = topics;
     if (!r.gnss.empty()) s["gnss"] = gnss_json(r.gnss);
@@ -89,6 +97,16 @@ void print_text(const std::vector<ingest::SourceReport>& reports) {
         std::snprintf(line, sizeof line, "  %-40s %-32s %8zu %9.2f %10.3f\n", t.topic.c_str(),
                       t.type.c_str(), t.count, t.rate_hz, t.max_gap_s);
         std::cout << line;
+      }
+      for (const auto& t : r.topics) {
+        if (!t.decoded) continue;
+        std::cout << "  decoded      " << t.topic << ": " << t.decoded->delivered << " of "
+                  << t.decoded->read << " delivered";
+        for (const auto& [reason, n] : t.decoded->dropped)
+          std::cout << "; dropped " << n << " (" << reason << ")";
+        for (const auto& [reason, n] : t.decoded->removed)
+          std::cout << "; removed " << n << " parts (" << reason << ")";
+        std::cout << "\n";
       }
     }
     const auto& g = r.gnss;
@@ -126,12 +144,16 @@ void register_inspect_command(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", args->json, "machine-readable output");
+  cmd->add_flag("--decode", args->decode,
+                "also decode every message of the rig's topics as `livgo map` reads them (-c "
+                "selects the rig), counting corrupt and unusable ones; a full read of each bag");
   args->config.add_to(*cmd);
   cmd->callback([args] {
     const ProgramOptions options =
         load_program_options(args->config.config_file, args->config.overrides);
     ingest::InspectOptions inspect;
     inspect.time = options.rig().time;
+    if (args->decode) inspect.decode = ingest::RosbagSourceOptions::from_rig(options.rig());
     const auto reports = ingest::inspect_files(args->files, inspect);
     if (args->json) {
       std::cout << report_json(reports).dump(2) << "\n";

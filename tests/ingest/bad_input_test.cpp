@@ -114,6 +114,22 @@ TEST(BadInput, CorruptChunkCostsOnlyItsMessagesCounted) {
   const SourceReport report = inspect_file(path, {});
   ASSERT_EQ(report.topics.size(), 2u);
   EXPECT_EQ(report.topics[0].count, 240u);
+  EXPECT_FALSE(report.topics[0].decoded);
+  // With decoding it shows what `livgo map` would lose, and says why.
+  InspectOptions decode;
+  decode.decode = options_for(RigTopics{});
+  const SourceReport decoded = inspect_file(path, decode);
+  std::size_t dropped = 0, delivered = 0;
+  for (const auto& t : decoded.topics) {
+    ASSERT_TRUE(t.decoded) << t.topic;
+    EXPECT_EQ(t.decoded->read, t.count) << t.topic;
+    delivered += t.decoded->delivered;
+    for (const auto& [reason, n] : t.decoded->dropped) dropped += n;
+  }
+  EXPECT_EQ(delivered, messages.size());
+  EXPECT_EQ(dropped, s.total_dropped());
+  ASSERT_FALSE(decoded.errors.empty());
+  EXPECT_NE(decoded.errors.back().find("corrupt"), std::string::npos);
 }
 
 TEST(BadInput, CorruptRecordsInsideAChunkAreCounted) {

@@ -230,6 +230,28 @@ TEST(InspectCommand, SimulatedLogTextAndJson) {
   const auto& nav = j["sources"][2];
   EXPECT_EQ(nav["format"], "rinex_nav");
   EXPECT_EQ(nav["gnss"]["ephemerides"], bag["gnss"]["ephemerides"]);
+  EXPECT_FALSE(topics["/livox/avia/imu"].contains("decoded"));  // only with --decode
+}
+
+TEST(InspectCommand, DecodeReadsTheRigTopicsAsMapDoes) {
+  const fs::path dir = simulated_log();
+  const std::string bag = (dir / "log.bag").string();
+  const std::string config = " -c " + (dir / "livgo.yaml").string();
+  const auto j = inspect_json("--decode " + bag + config);
+  std::map<std::string, nlohmann::json> topics;
+  for (const auto& t : j["sources"][0]["topics"]) topics[t["topic"].get<std::string>()] = t;
+  for (const char* topic : {"/livox/avia/imu", "/livox/avia/lidar", "/ublox_driver/range_meas"}) {
+    ASSERT_TRUE(topics[topic].contains("decoded")) << topic;
+    const auto& d = topics[topic]["decoded"];
+    EXPECT_EQ(d["read"], topics[topic]["count"]) << topic;
+    EXPECT_EQ(d["delivered"], topics[topic]["count"]) << topic;
+    EXPECT_TRUE(d["dropped"].empty()) << topic;
+  }
+  const auto text = run_livgo("inspect --decode " + bag + config);
+  ASSERT_EQ(text.exit_code, 0) << text.output;
+  EXPECT_NE(text.output.find("decoded      /livox/avia/imu: 601 of 601 delivered"),
+            std::string::npos)
+      << text.output;
 }
 
 TEST(InspectCommand, RealRinexCounts) {
