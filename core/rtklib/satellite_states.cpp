@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "core/rtklib/broadcast_orbit.hpp"
 #include "core/rtklib/rtklib_internal.hpp"
 
 namespace livgo::rtk {
@@ -33,6 +34,15 @@ const geph_t* first_glonass_ephemeris(const nav_t& nav, int sat) {
 
 std::optional<SatelliteState> satellite_state(const Navigation& navigation, SatelliteId sat,
                                               Time transmit_time, Time ephemeris_time) {
+  // SBAS orbits are not reproduced by broadcast_orbit.cpp; they are rare enough for satpos.
+  if (sat.system == GnssSystem::sbas) {
+    return rtklib_satellite_state(navigation, sat, transmit_time, ephemeris_time);
+  }
+  return broadcast_satellite_state(navigation, sat, transmit_time, ephemeris_time);
+}
+
+std::optional<SatelliteState> rtklib_satellite_state(const Navigation& navigation, SatelliteId sat,
+                                                     Time transmit_time, Time ephemeris_time) {
   std::lock_guard<std::mutex> guard(rtklib_mutex());
   const int number = satellite_number_locked(sat);
   if (number <= 0) return std::nullopt;

@@ -1,5 +1,5 @@
 #pragma once
-// Satellite positions, velocities and clocks from broadcast ephemerides through RTKLIB
+// Satellite positions, velocities and clocks from broadcast ephemerides as RTKLIB computes them
 // (satpos, EPHOPT_BRDC), plus the per-signal quantities derived from the same ephemerides.
 // The simulator's observables and the GNSS engine's models both come from here, so they see
 // the same orbits by construction.
@@ -27,13 +27,19 @@ struct SatelliteState {
 // The state at `transmit_time` (GPST) from the ephemeris RTKLIB selects for `ephemeris_time`
 // (its teph: pntpos passes the epoch's receiver time tag; pass the same to use the same
 // ephemeris). nullopt when RTKLIB has no valid ephemeris (none within MAXDTOE, or a Galileo
-// toe not yet in the past). Holds rtklib_mutex().
+// toe not yet in the past). Evaluated with RTKLIB b34's formulas without calling satpos
+// (core/rtklib/broadcast_orbit.hpp; SBAS still goes through satpos). Holds rtklib_mutex().
 std::optional<SatelliteState> satellite_state(const Navigation& navigation, SatelliteId sat,
                                               Time transmit_time, Time ephemeris_time);
 inline std::optional<SatelliteState> satellite_state(const Navigation& navigation, SatelliteId sat,
                                                      Time transmit_time) {
   return satellite_state(navigation, sat, transmit_time, transmit_time);
 }
+
+// Reference implementation, for tests: the same through RTKLIB's satpos(EPHOPT_BRDC) itself
+// (slow: it formats time strings for its trace calls). Holds rtklib_mutex().
+std::optional<SatelliteState> rtklib_satellite_state(const Navigation& navigation, SatelliteId sat,
+                                                     Time transmit_time, Time ephemeris_time);
 
 // Every satellite with at least one ephemeris, sorted.
 std::vector<SatelliteId> satellites_in(const Navigation& navigation);

@@ -59,10 +59,39 @@ struct RobustResult {
   bool applied = false;
 };
 
+// The prior of an update as a square-root factor: the filter state, joined by the TDCP anchor
+// when its rows reference it (the anchor is held fixed, but its uncertainty and correlation
+// with the state enter the innovation covariance exactly as in a joint update).
+struct PriorFactor {
+  bool with_anchor = false;
+  Eigen::MatrixXd F;  // n x n with F F^T = [P X; X^T Pa] (or P); n = 11 or 18
+};
+
+// F from a pivoted LDL^T (the joint covariance is only semi-definite right after an anchor is
+// taken: the anchor is then a copy of part of the state).
+PriorFactor factor_prior(const FilterMatrix& P, const AnchorCross* cross,
+                         const AnchorMatrix* anchor, bool with_anchor) {
+  PriorFactor out;
+  out.with_anchor = with_anchor;
+  const int n = with_anchor ? kFilterStateSize + kAnchorSize : kFilterStateSize;
+  Eigen::MatrixXd joint(n, n);
+  joint.topLeftCorner<kFilterStateSize, kFilterStateSize>() = P;
+  if (with_anchor) {
+    joint.topRightCorner<kFilterStateSize, kAnchorSize>() = *cross;
+    joint.bottomLeftCorner<kAnchorSize, kFilterStateSize>() = cross->transpose();
+    joint.bottomRightCorner<kAnchorSize, kAnchorSize>() = *anchor;
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(joint);
+  const Eigen::VectorXd root_d = ldlt.vectorD().cwiseMax(0.0).cwiseSqrt();
+  out.F = ldlt.transpositionsP().transpose() *
+          (Eigen::MatrixXd(ldlt.matrixL()) * root_d.asDiagonal());
+  return out;
+}
+
 struct WeightedSolve {
-  Eigen::MatrixXd K;  // 11 x m
-  Eigen::MatrixXd S;
-  Eigen::MatrixXd Hs, Gs;
+  Eigen::MatrixXd K;         // 11 x m gain of the state
+  FilterMatrix P_post;       // posterior state covariance
+  AnchorCross cross_post;    // posterior state-anchor covariance (with the anchor only)
   Eigen::VectorXd dx;
   // The anchor's share of the correction (the joint update would move it too): the residual
   // after the update is r - H dx - G da, even though the anchor itself stays fixed.
@@ -70,48 +99,48 @@ struct WeightedSolve {
   std::vector<size_t> rows;
 };
 
-// The Kalman gain and correction of the rows with weight w > 0 (variance * inflation / w)
-// from (x, P), with the anchor terms for TDCP. False for a singular innovation covariance.
-bool solve_weighted(const Rows& rows, const std::vector<double>& weight, const FilterMatrix& P,
-                    const AnchorCross* cross, const AnchorMatrix* anchor, WeightedSolve& out) {
+// The correction of the rows with weight w > 0 (variance * inflation / w) from the prior.
+// With y the (joint) state, F F^T its covariance, W = R^-1/2 and U = W [H G] F, the gain is
+// F (I + U^T U)^-1 U^T W and the posterior F (I + U^T U)^-1 F^T: only an n x n system (n <= 18)
+// whose matrix is >= I, instead of the m x m innovation covariance of ~100 signals.
+bool solve_weighted(const Rows& rows, const std::vector<double>& weight, const PriorFactor& prior,
+                    WeightedSolve& out) {
   out.rows.clear();
   for (size_t i = 0; i < rows.size(); ++i) {
     if (weight[i] > 0.0) out.rows.push_back(i);
   }
   const Eigen::Index m = static_cast<Eigen::Index>(out.rows.size());
   if (m == 0) return false;
-  out.Hs.resize(m, kFilterStateSize);
-  Eigen::VectorXd r(m), v(m);
-  const bool with_anchor = cross && anchor && !rows.G.empty();
-  if (with_anchor) out.Gs.resize(m, kAnchorSize);
+  const Eigen::Index n = prior.F.rows();
+  Eigen::MatrixXd WH(m, n);  // W [H G]
+  Eigen::VectorXd Wr(m), w(m);
   for (Eigen::Index k = 0; k < m; ++k) {
     const size_t i = out.rows[static_cast<size_t>(k)];
-    out.Hs.row(k) = rows.H[i];
-    if (with_anchor) out.Gs.row(k) = rows.G[i];
-    r[k] = rows.residual[i];
-    v[k] = rows.variance[i] * rows.inflation / weight[i];
+    const double variance = rows.variance[i] * rows.inflation / weight[i];
+    if (!(variance > 0.0)) return false;
+    w[k] = 1.0 / std::sqrt(variance);
+    WH.row(k).head<kFilterStateSize>() = w[k] * rows.H[i];
+    if (prior.with_anchor) WH.row(k).tail<kAnchorSize>() = w[k] * rows.G[i];
+    Wr[k] = w[k] * rows.residual[i];
   }
-  Eigen::MatrixXd PHt = P * out.Hs.transpose();
-  out.S = out.Hs * PHt;
-  if (with_anchor) {
-    const Eigen::MatrixXd XGt = (*cross) * out.Gs.transpose();
-    const Eigen::MatrixXd HXGt = out.Hs * XGt;
-    out.S += HXGt + HXGt.transpose() + out.Gs * (*anchor) * out.Gs.transpose();
-    PHt += XGt;
-  }
-  out.S.diagonal() += v;
-  const Eigen::LLT<Eigen::MatrixXd> llt(out.S);
+  const Eigen::MatrixXd U = WH * prior.F;
+  Eigen::MatrixXd M = U.transpose() * U;
+  M.diagonal().array() += 1.0;
+  const Eigen::LLT<Eigen::MatrixXd> llt(M);
   if (llt.info() != Eigen::Success) return false;
-  out.K = llt.solve(PHt.transpose()).transpose();
-  out.dx = out.K * r;
-  if (with_anchor) {
-    const Eigen::MatrixXd PaGt = cross->transpose() * out.Hs.transpose() +
-                                 (*anchor) * out.Gs.transpose();
-    out.da = PaGt * llt.solve(r);
+  const Eigen::MatrixXd gain = prior.F * llt.solve(U.transpose());  // n x m, times W
+  const Eigen::VectorXd dy = gain * Wr;
+  out.dx = dy.head<kFilterStateSize>();
+  out.K = gain.topRows<kFilterStateSize>() * w.asDiagonal();
+  const Eigen::MatrixXd posterior = prior.F * llt.solve(prior.F.transpose());
+  out.P_post = posterior.topLeftCorner<kFilterStateSize, kFilterStateSize>();
+  if (prior.with_anchor) {
+    out.da = dy.tail<kAnchorSize>();
+    out.cross_post = posterior.topRightCorner<kFilterStateSize, kAnchorSize>();
   } else {
     out.da.resize(0);
   }
-  return out.dx.allFinite();
+  return out.dx.allFinite() && out.P_post.allFinite();
 }
 
 // S_ii of one row: H P H^T + V, plus the anchor terms 2 H X G^T + G Pa G^T for TDCP.
@@ -148,8 +177,9 @@ RobustResult robust_update(const Rows& rows, const GnssFilterOptions& options,
     gated_in[i] = s > 0.0 && rows.residual[i] * rows.residual[i] / s < threshold;
     weight[i] = gated_in[i] ? 1.0 : 0.0;
   }
+  const PriorFactor prior = factor_prior(P, cross, anchor, with_anchor);
   WeightedSolve solve;
-  bool ok = solve_weighted(rows, weight, P, cross, anchor, solve);
+  bool ok = solve_weighted(rows, weight, prior, solve);
   // Re-weighting: every gated-in row's residual after the update, in sigmas of the
   // measurement times a robust scale of the epoch (1.4826 x the median of those, in
   // [min_robust_scale, 1]: the noise model is a generous budget, and an epoch cleaner than it
@@ -183,7 +213,7 @@ RobustResult robust_update(const Rows& rows, const GnssFilterOptions& options,
     if (std::none_of(next.begin(), next.end(), [](double w) { return w > 0.0; })) break;
     if (change < 1e-3) break;
     weight = next;
-    ok = solve_weighted(rows, weight, P, cross, anchor, solve);
+    ok = solve_weighted(rows, weight, prior, solve);
   }
   if (!ok) return result;
   for (size_t i = 0; i < n; ++i) {
@@ -195,13 +225,17 @@ RobustResult robust_update(const Rows& rows, const GnssFilterOptions& options,
   }
   x += solve.dx;
   if (cross) {
-    // cov(x+, anchor) = X - K (H X + G Pa).
-    Eigen::MatrixXd HX = solve.Hs * (*cross);
-    if (with_anchor) HX += solve.Gs * (*anchor);
-    *cross -= solve.K * HX;
+    if (with_anchor) {
+      *cross = solve.cross_post;  // X - K (H X + G Pa), from the joint posterior
+    } else {
+      // The anchor is outside these rows: cov(x+, anchor) = (I - K H) X.
+      Eigen::MatrixXd HX(static_cast<Eigen::Index>(solve.rows.size()), kAnchorSize);
+      for (size_t k = 0; k < solve.rows.size(); ++k)
+        HX.row(static_cast<Eigen::Index>(k)) = rows.H[solve.rows[k]] * (*cross);
+      *cross -= solve.K * HX;
+    }
   }
-  P -= solve.K * solve.S * solve.K.transpose();
-  P = (0.5 * (P + P.transpose())).eval();
+  P = (0.5 * (solve.P_post + solve.P_post.transpose())).eval();
   result.applied = true;
   return result;
 }

@@ -6,3 +6,6 @@ livgo_add_test(geodesy_tests SOURCES geodesy_test.cpp DEPS livgo_geodesy)
 livgo_add_test(rtklib_tests
   SOURCES rtklib_adapter_test.cpp rtklib_models_test.cpp
   DEPS livgo_rtklib)
+# The ephemeris evaluation against RTKLIB's satpos: simulator-made ephemerides, hand-made
+# records and, when present, the shared real navigation files.
+livgo_add_test(broadcast_orbit_tests SOURCES broadcast_orbit_test.cpp DEPS livgo_rtklib livgo_sim)
