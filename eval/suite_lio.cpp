@@ -199,7 +199,8 @@ RunOutput run_gnss_filter(const RunContext& ctx) {
   out.point = EstimatePoint::antenna;
   out.position_only = true;
   out.epochs_expected = result.solutions.size();
-  out.notes.push_back("livgo gnss solve --mode filter (defaults: 15 deg / 35 dB-Hz masks)");
+  out.notes.push_back(std::string("livgo gnss solve --mode filter (defaults: 15 deg / 35 dB-Hz masks, ") +
+                      (result.summary.iono_free ? "iono-free" : "single-frequency") + ")");
   return out;
 }
 

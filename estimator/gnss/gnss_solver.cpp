@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 
 namespace livgo::gnss {
 
@@ -43,6 +44,11 @@ const char* to_string(SolveMode mode) { return mode == SolveMode::spp ? "spp" : 
 void GnssSolverOptions::bind(ConfigSection& s) {
   s.field("mode", mode, EnumNames<SolveMode>{{"spp", SolveMode::spp}, {"filter", SolveMode::filter}},
           "spp: per-epoch least squares; filter: EKF over position, velocity and clocks");
+  s.field("iono_free", iono_free,
+          EnumNames<IonoFreeChoice>{{"auto", IonoFreeChoice::automatic},
+                                    {"on", IonoFreeChoice::on},
+                                    {"off", IonoFreeChoice::off}},
+          "iono-free pseudoranges: auto = when civil signals are tracked on a second frequency");
   s.section("spp", spp);
   s.section("filter", filter);
 }
@@ -106,6 +112,42 @@ GnssSolution solution_from_filter(const FilterEpoch& epoch) {
   return s;
 }
 
+namespace {
+
+// A civil signal on a band other than the first: code letters of the semi-codeless P(Y)
+// tracking (W, P, Y, also M and N, military) do not count.
+bool civil_second_frequency(const GnssObservation& o) {
+  const char band = o.code[0], attribute = o.code[1];
+  switch (o.sat.system) {
+    case GnssSystem::gps:
+    case GnssSystem::qzss:
+      return (band == '2' && (attribute == 'S' || attribute == 'L' || attribute == 'X')) ||
+             band == '5';
+    case GnssSystem::glonass:
+      return band == '2' && attribute == 'C';
+    case GnssSystem::galileo:
+      return band == '5' || band == '7' || band == '8' || band == '6';
+    case GnssSystem::beidou:
+      return band == '7' || band == '6' || band == '5';
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+
+bool tracks_civil_second_frequency(const std::vector<GnssEpoch>& epochs, size_t epochs_to_look) {
+  std::set<SatelliteId> seen, civil;
+  for (size_t i = 0; i < epochs.size() && i < epochs_to_look; ++i) {
+    for (const GnssObservation& o : epochs[i].observations) {
+      if (!std::isfinite(o.pseudorange_m)) continue;
+      seen.insert(o.sat);
+      if (civil_second_frequency(o)) civil.insert(o.sat);
+    }
+  }
+  return !seen.empty() && 2 * civil.size() >= seen.size();
+}
+
 GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
                            const rtk::Navigation& navigation, const GnssSolverOptions& options,
                            Progress* progress, const CancelToken* cancel) {
@@ -114,14 +156,20 @@ GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
   const size_t n = observations.epochs.size();
   result.solutions.reserve(n);
   if (progress) progress->begin_stage("gnss solve", 0.0, 1.0);
-  GnssFilter filter(navigation, options.spp, options.filter);
+  SppOptions spp_options = options.spp;
+  spp_options.iono_free =
+      options.iono_free == IonoFreeChoice::on || options.spp.iono_free ||
+      (options.iono_free == IonoFreeChoice::automatic &&
+       tracks_civil_second_frequency(observations.epochs));
+  summary.iono_free = spp_options.iono_free;
+  GnssFilter filter(navigation, spp_options, options.filter);
   std::map<std::string, int> failures;  // epochs without a solution, by status
   for (size_t i = 0; i < n; ++i) {
     if (cancel) cancel->throw_if_cancelled();
     const GnssEpoch& epoch = observations.epochs[i];
     GnssSolution solution;
     if (options.mode == SolveMode::spp) {
-      solution = solution_from_spp(solve_spp(epoch, navigation, options.spp));
+      solution = solution_from_spp(solve_spp(epoch, navigation, spp_options));
     } else {
       const FilterEpoch e = filter.process(epoch);
       solution = solution_from_filter(e);

@@ -21,9 +21,25 @@ namespace livgo::gnss {
 enum class SolveMode : std::uint8_t { spp, filter };
 const char* to_string(SolveMode mode);
 
+// Whether pseudoranges are the iono-free combination of two frequencies.
+//   automatic: when the receiver tracks civil signals on a second frequency
+//     (tracks_civil_second_frequency): modern dual-frequency receivers, where the ionosphere
+//     (metres) dominates; semi-codeless P(Y) alone (GPS "2W"/"2P", GLONASS "2P": older geodetic
+//     receivers) stays single-frequency, its noise tripled by the combination costs more
+//     than the broadcast model's residual at SPP level (GEONET 0759: 0.52 m horizontal
+//     single-frequency, 1.06 m iono-free).
+//   on / off: as said; spp.iono_free = true also means on.
+enum class IonoFreeChoice : std::uint8_t { automatic, on, off };
+
+// True when at least half of the satellites in the first `epochs` epochs carry a civil
+// second-frequency signal (GPS/QZSS L2C or L5, GLONASS L2 C/A, any Galileo E5/E6, BeiDou
+// B2/B3).
+bool tracks_civil_second_frequency(const std::vector<GnssEpoch>& epochs, size_t epochs_to_look = 10);
+
 // YAML section `gnss_solve`.
 struct GnssSolverOptions {
   SolveMode mode = SolveMode::filter;
+  IonoFreeChoice iono_free = IonoFreeChoice::automatic;
   SppOptions spp;            // screening of both modes
   GnssFilterOptions filter;  // filter mode only
   void bind(ConfigSection& s);
@@ -60,6 +76,7 @@ struct GnssSolution {
 };
 
 struct GnssSolveSummary {
+  bool iono_free = false;  // the pseudoranges were iono-free combinations
   int epochs = 0;
   int solutions = 0;  // epochs with a position
   int reinitializations = 0;

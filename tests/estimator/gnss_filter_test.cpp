@@ -473,6 +473,7 @@ TEST(GnssSolver, BothModesOneSolutionPerEpoch) {
   }
   file.epochs[30].observations = two;
   GnssSolverOptions options;
+  options.iono_free = IonoFreeChoice::off;  // the bounds below are single-frequency figures
   options.mode = SolveMode::spp;
   Progress progress;
   const GnssSolveResult spp = solve_gnss(file, *constellation().nav, options, &progress);
@@ -675,6 +676,9 @@ TEST(GnssSolverRealData, Geonet0759AgainstSppAndRtklib) {
   EXPECT_EQ(f.epochs, 120);
   EXPECT_EQ(filter.summary.reinitializations, 0);
   EXPECT_EQ(filter.summary.clock_resets, 0);
+  // The default (auto) stays on L1 here: L2 is semi-codeless P(Y) only.
+  EXPECT_FALSE(tracks_civil_second_frequency(obs.epochs));
+  EXPECT_FALSE(filter.summary.iono_free);
   EXPECT_LT(f.horizontal_rms, 0.9 * s.horizontal_rms);
   EXPECT_LT(f.vertical_rms, 0.5 * s.vertical_rms);
   EXPECT_LT(f.velocity_rms, 0.01);  // static; 30 s epochs without Doppler: TDCP only
@@ -701,13 +705,14 @@ TEST(GnssSolverRealData, SeptentrioAgainstSppAndRtklib) {
   const rtk::ObservationFile obs = rtk::read_rinex_obs(dir + "rover.obs", &nav);
   const Eigen::Vector3d truth = read_position(dir + "rover_position.txt");
   GnssSolverOptions single;
+  single.iono_free = IonoFreeChoice::off;
   single.mode = SolveMode::spp;
   const Accuracy spp_l1 = accuracy(solve_gnss(obs, nav, single), truth);
   single.mode = SolveMode::filter;
   const Accuracy filter_l1 = accuracy(solve_gnss(obs, nav, single), truth);
   // The issue: the error here is the 2024 ionosphere, which only the second frequency removes.
   GnssSolverOptions dual = single;
-  dual.spp.iono_free = true;
+  dual.iono_free = IonoFreeChoice::on;
   dual.mode = SolveMode::spp;
   const Accuracy spp_if = accuracy(solve_gnss(obs, nav, dual), truth);
   dual.mode = SolveMode::filter;
@@ -728,6 +733,12 @@ TEST(GnssSolverRealData, SeptentrioAgainstSppAndRtklib) {
   // 0.013 m/s, epoch-to-epoch 6.3 mm; rnx2rtkp 2.52 / 0.93 m.
   EXPECT_EQ(filter_if.epochs, 301);
   EXPECT_EQ(filter.summary.reinitializations, 0);
+  // The default (auto) takes the second frequency here: L2C, L5, E5a/b, B2I/B3I are tracked.
+  EXPECT_TRUE(tracks_civil_second_frequency(obs.epochs));
+  GnssSolverOptions automatic;
+  const GnssSolveResult by_default = solve_gnss(obs, nav, automatic);
+  EXPECT_TRUE(by_default.summary.iono_free);
+  EXPECT_EQ(accuracy(by_default, truth).horizontal_rms, filter_if.horizontal_rms);
   EXPECT_LT(filter_if.horizontal_rms, 0.5 * spp_l1.horizontal_rms);
   EXPECT_LT(filter_if.horizontal_rms, spp_if.horizontal_rms + 0.05);
   EXPECT_LT(filter_if.vertical_rms, spp_if.vertical_rms);

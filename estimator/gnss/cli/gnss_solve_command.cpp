@@ -65,6 +65,7 @@ struct SolveArgs {
   std::string config_file;
   std::vector<std::string> overrides;
   bool iono_free = false;
+  bool single_frequency = false;
   bool print_config = false;
 };
 
@@ -186,7 +187,11 @@ gnss::GnssSolverOptions load_options(const SolveArgs& args) {
   config.check_all_sections_read();
   if (!args.mode.empty())
     options.mode = args.mode == "spp" ? gnss::SolveMode::spp : gnss::SolveMode::filter;
-  if (args.iono_free) options.spp.iono_free = true;
+  if (args.iono_free) options.iono_free = gnss::IonoFreeChoice::on;
+  if (args.single_frequency) {
+    options.iono_free = gnss::IonoFreeChoice::off;
+    options.spp.iono_free = false;
+  }
   return options;
 }
 
@@ -196,8 +201,8 @@ void print_summary(const std::string& path, const gnss::GnssSolveResult& result,
   const auto& code = s.counts[static_cast<size_t>(gnss::MeasurementType::pseudorange)];
   const auto& doppler = s.counts[static_cast<size_t>(gnss::MeasurementType::doppler)];
   const auto& tdcp = s.counts[static_cast<size_t>(gnss::MeasurementType::tdcp)];
-  std::printf("%s: %d epochs, %d with a position (%s)", path.c_str(), s.epochs, s.solutions,
-              gnss::to_string(mode));
+  std::printf("%s: %d epochs, %d with a position (%s, %s pseudoranges)", path.c_str(), s.epochs,
+              s.solutions, gnss::to_string(mode), s.iono_free ? "iono-free" : "single-frequency");
   if (mode == gnss::SolveMode::filter) {
     std::printf(", %d re-initialisations, %d receiver clock jumps", s.reinitializations,
                 s.clock_resets);
@@ -239,7 +244,11 @@ void register_gnss_solve_command(CLI::App& app) {
   cmd->add_option("--set", args->overrides, "override: gnss_solve.KEY=VALUE (repeatable)")
       ->type_name("KEY=VALUE");
   cmd->add_flag("--iono-free", args->iono_free,
-                "iono-free code where two frequencies are tracked (gnss_solve.spp.iono_free)");
+                "iono-free code wherever two frequencies are tracked (gnss_solve.iono_free=on; "
+                "default auto: when civil second-frequency signals are tracked)");
+  cmd->add_flag("--single-frequency", args->single_frequency,
+                "first-frequency code with the broadcast ionosphere (gnss_solve.iono_free=off)")
+      ->excludes("--iono-free");
   cmd->add_flag("--print-config", args->print_config,
                 "print the effective gnss_solve configuration and exit");
   cmd->callback([args] {
