@@ -104,6 +104,13 @@ void GnssStage::apply_injections(double t, GnssSimEpoch& sim, EpochResult& resul
     for (size_t k = 0; k < sats.size(); ++k) {
       if (static_cast<int>(k) % every != 0) continue;
       ++result.nlos_satellites;
+      auto known = std::find_if(result.nlos.begin(), result.nlos.end(),
+                                [&](const auto& n) { return n.first == sats[k]; });
+      if (known == result.nlos.end()) {
+        result.nlos.emplace_back(sats[k], extra);
+      } else {
+        known->second += extra;
+      }
       for (auto& o : sim.epoch.observations) {
         if (o.sat != sats[k]) continue;
         o.pseudorange_m += extra;
@@ -146,6 +153,7 @@ GnssStage::EpochResult GnssStage::epoch(double t, const KinematicState& body) {
     if (!s.received) continue;
     ++result.tracked_satellites;
     result.nlos_satellites += s.nlos;
+    if (s.nlos) result.nlos.emplace_back(s.sat, s.nlos_extra_path_m);
     result.multipath_satellites += s.wall_distance_m < options_.multipath_max_distance_m;
     int n = 0;
     for (const auto& [position, count] : crossings)

@@ -25,6 +25,8 @@ class GnssStage {
     bool written = false;  // at least one observation
     int tracked_satellites = 0;
     int nlos_satellites = 0;
+    // Every satellite received only by a reflection (natural or injected) and its extra path.
+    std::vector<std::pair<SatelliteId, double>> nlos;
     int multipath_satellites = 0;  // a reflecting surface within the multipath range
     int foliage_satellites = 0;
     double receiver_clock_bias_s = 0.0;  // truth: signals received at GPST tag - bias

@@ -181,6 +181,7 @@ class CsvFile {
     }
     std::fputc('\n', f_);
   }
+  void line(const std::string& text) { std::fprintf(f_, "%s\n", text.c_str()); }
   void close() {
     if (f_ && std::fclose(f_) != 0) throw Error(path_ + ": write failed");
     f_ = nullptr;
@@ -310,6 +311,8 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
   CsvFile camera_truth(out.file("truth_camera.csv"), "t_gpst_s,exposure_ms,illumination");
   CsvFile clock_truth(out.file("truth_gnss_clock.csv"),
                       "t_gpst_s,receiver_clock_bias_s,receiver_clock_drift_sps,satellites,nlos");
+  // Which satellites were NLOS, so that rejection can be scored per satellite.
+  CsvFile nlos_truth(out.file("truth_gnss_nlos.csv"), "t_gpst_s,satellite,extra_path_m");
 
   ImuSimulator imu(o.imu, seed * 7919 + 1, clocks.start_gpst);
   LidarSimulator lidar(o.lidar, seed * 7919 + 2);
@@ -375,6 +378,12 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
         }
         ++summary.gnss_epochs;
       }
+      for (const auto& [sat, extra] : epoch.nlos) {
+        char text[96];
+        std::snprintf(text, sizeof text, "%.15g,%s,%.4f", seconds(clocks.gpst(next_gnss)),
+                      sat.to_string().c_str(), extra);
+        nlos_truth.line(text);
+      }
       clock_truth.row({seconds(clocks.gpst(next_gnss)), epoch.receiver_clock_bias_s,
                        epoch.receiver_clock_drift_sps, double(epoch.tracked_satellites),
                        double(epoch.nlos_satellites)});
@@ -424,6 +433,7 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
   imu_truth.close();
   camera_truth.close();
   clock_truth.close();
+  nlos_truth.close();
   bag.close();
 
   progress.begin_stage("writing RINEX and descriptions", 0.95, 1.0);

@@ -70,7 +70,7 @@ class SimulatedCampus : public ::testing::Test {
 TEST_F(SimulatedCampus, WritesEveryOutput) {
   for (const char* f : {"log.bag", "gnss.obs", "gnss.nav", "groundtruth.tum", "scenario.yaml",
                         "livgo.yaml", "truth_imu_bias.csv", "truth_camera.csv",
-                        "truth_gnss_clock.csv"})
+                        "truth_gnss_clock.csv", "truth_gnss_nlos.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   // Nothing else beside the folder (the staging folder is gone).
   for (const auto& e : fs::directory_iterator(dir.parent_path()))
