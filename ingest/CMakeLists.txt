@@ -4,7 +4,8 @@
 # leaves this library.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 livgo_add_library(livgo_ingest
-  SOURCES checked_message_reader.cpp inspect.cpp merged_stream.cpp rinex_source.cpp
+  SOURCES checked_message_reader.cpp inspect.cpp merged_stream.cpp rinex_line_check.cpp
+          rinex_source.cpp
           ros_conversions.cpp ros_wire_check.cpp
           rosbag_source.cpp
           sensor_message.cpp source_summary.cpp ubx_source.cpp

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/rtklib/navigation.hpp"
+#include "ingest/rinex_line_check.hpp"
 
 namespace livgo::ingest {
 
@@ -16,35 +17,6 @@ namespace {
 
 std::string file_name(const std::string& path) {
   return std::filesystem::path(path).filename().string();
-}
-
-// RINEX 3 epoch lines: "> yyyy mm dd hh mm ss.sssssss  f nnn". Returns the malformed ones'
-// line numbers (RTKLIB skips them silently).
-std::vector<std::size_t> malformed_epoch_lines(const std::string& path) {
-  std::vector<std::size_t> bad;
-  std::ifstream in(path);
-  std::string line;
-  std::size_t number = 0;
-  bool in_header = true;
-  bool rinex3 = false;
-  while (std::getline(in, line)) {
-    ++number;
-    if (in_header) {
-      if (number == 1 && line.size() > 5 && line[5] == '3') rinex3 = true;
-      if (line.find("END OF HEADER") != std::string::npos) in_header = false;
-      continue;
-    }
-    if (!rinex3 || line.empty() || line[0] != '>') continue;
-    int y, mo, d, h, mi, flag, n;
-    double s;
-    if (std::sscanf(line.c_str() + 1, "%d %d %d %d %d %lf %d %d", &y, &mo, &d, &h, &mi, &s, &flag,
-                    &n) != 8 ||
-        mo < 1 || mo > 12 || d < 1 || d > 31 || h < 0 || h > 23 || mi < 0 || mi > 59 || s < 0 ||
-        s >= 61 || n < 0) {
-      bad.push_back(number);
-    }
-  }
-  return bad;
 }
 
 // Ephemerides received at their transmission time unless it is missing or implausible.
@@ -80,13 +52,13 @@ RinexObsSource::RinexObsSource(const std::string& path, const rtk::Navigation* n
                 epochs_.end());
   ts.read = before;
   if (before != epochs_.size()) ts.dropped["duplicate"] = before - epochs_.size();
-  const auto bad = malformed_epoch_lines(path);
-  if (!bad.empty()) {
-    ts.removed["malformed epoch line"] = bad.size();
-    const std::string what = path + ":" + std::to_string(bad.front()) + ": malformed epoch line (" +
-                             std::to_string(bad.size()) + " such lines skipped)";
-    summary_.errors.push_back(what);
-    spdlog::warn("{}", what);
+  // RTKLIB reads what it can of a damaged line (sscanf on the field: "2123?567.123" is 2123 m)
+  // or skips it silently: the observations such lines carry are dropped, not delivered wrong.
+  const DamagedLines damaged = drop_damaged_observations(path, epochs_);
+  for (const auto& [what, n] : damaged.lines) ts.removed[what] += n;
+  if (!damaged.message.empty()) {
+    summary_.errors.push_back(damaged.message);
+    spdlog::warn("{}", damaged.message);
   }
 }
 

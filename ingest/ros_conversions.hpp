@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/rig.hpp"
+#include "ingest/ros_wire_check.hpp"
 #include "ingest/sensor_message.hpp"
 #include "rosmsg/gnss_comm/GnssEphemMsg.h"
 #include "rosmsg/gnss_comm/GnssGloEphemMsg.h"
@@ -90,9 +91,13 @@ std::optional<IonoParameters> iono_from_gnss_comm(const gnss_comm::StampedFloat6
 std::optional<NavSatFix> fix_from_ros(const sensor_msgs::NavSatFix& msg, double bag_to_gps_s,
                                       ConversionNotes& notes);
 
-// ROS1 wire bytes -> message; nullopt when the bytes are short or inconsistent.
+// ROS1 wire bytes -> message; nullopt when the bytes are short or inconsistent (checked
+// against the type's layout first, so no array is sized from a corrupt length).
 template <class Message>
 std::optional<Message> deserialize_message(const std::uint8_t* data, std::size_t size) {
+  static const std::optional<RosWireLayout> layout = RosWireLayout::parse(
+      ros::message_traits::datatype<Message>(), ros::message_traits::definition<Message>());
+  if (layout && layout->check(data, size)) return std::nullopt;
   Message msg;
   try {
     ros::serialization::IStream stream(const_cast<std::uint8_t*>(data),

@@ -3,7 +3,7 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 livgo_add_test(ingest_tests
   SOURCES rosbag_source_test.cpp rinex_merged_test.cpp bad_input_test.cpp ubx_source_test.cpp
-          ubx_sfrbx_test.cpp python_bag_test.cpp ros_wire_check_test.cpp
+          ubx_sfrbx_test.cpp python_bag_test.cpp ros_wire_check_test.cpp rinex_line_check_test.cpp
   DEPS livgo_ingest)
 # The tests encode JPEG/PNG images to put into bags.
 target_link_libraries(ingest_tests PRIVATE ${OpenCV_LIBS})

@@ -49,6 +49,7 @@
 #include "core/progress.hpp"
 #include "core/rtklib/rtklib_adapter.hpp"
 #include "estimator/gnss/gnss_solver.hpp"
+#include "ingest/rinex_line_check.hpp"
 
 namespace livgo::cli {
 
@@ -264,7 +265,10 @@ void register_gnss_solve_command(CLI::App& app) {
     if (args->output.empty()) throw CLI::ValidationError("gnss solve", "give -o FILE");
 
     const rtk::Navigation nav = rtk::read_rinex_nav(args->nav_files);
-    const rtk::ObservationFile obs = rtk::read_rinex_obs(args->obs_file, &nav);
+    rtk::ObservationFile obs = rtk::read_rinex_obs(args->obs_file, &nav);
+    // Observations on damaged lines are dropped, not solved with half-read values.
+    const ingest::DamagedLines damaged = ingest::drop_damaged_observations(args->obs_file, obs.epochs);
+    if (!damaged.message.empty()) spdlog::warn("{}", damaged.message);
     // Opened before the work, so an unwritable target fails fast.
     StagedFile out(args->output);
     int last_decile = -1;
