@@ -60,6 +60,7 @@ std::optional<SatelliteState> rtklib_satellite_state(const Navigation& navigatio
   state.clock_drift_sps = dts[1];
   state.variance_m2 = var;
   state.healthy = svh == 0;
+  state.health_flags = svh;
   return state;
 }
 

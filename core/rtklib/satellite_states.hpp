@@ -22,6 +22,7 @@ struct SatelliteState {
   double clock_drift_sps = 0.0;  // s/s
   double variance_m2 = 0.0;      // orbit + clock variance from URA/SISA
   bool healthy = false;          // broadcast health flag is 0
+  int health_flags = 0;          // the broadcast health word (RTKLIB's svh)
 };
 
 // The state at `transmit_time` (GPST) from the ephemeris RTKLIB selects for `ephemeris_time`

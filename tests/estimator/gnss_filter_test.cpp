@@ -728,9 +728,10 @@ TEST(GnssSolverRealData, SeptentrioAgainstSppAndRtklib) {
                "pos1-navsys =61\n",
                truth);
   if (rtklib) print_row("Septentrio", "rnx2rtkp single", *rtklib);
-  // Measured: spp L1 2.95 / 1.60 m, filter L1 2.99 / 1.64 m (the same ionospheric bias,
-  // smoothed); spp iono-free 0.89 / 1.18 m, filter iono-free 0.87 / 0.85 m, velocity
-  // 0.013 m/s, epoch-to-epoch 6.3 mm; rnx2rtkp 2.52 / 0.93 m.
+  // Measured (QZSS used since its bit-0 health mask matches RTKLIB's): spp L1 2.52 / 0.93 m,
+  // filter L1 2.55 / 0.96 m (the same ionospheric bias, smoothed); spp iono-free 0.58 / 1.42 m,
+  // filter iono-free 0.55 / 1.19 m, velocity 0.013 m/s, epoch-to-epoch 6.5 mm; rnx2rtkp
+  // 2.52 / 0.93 m.
   EXPECT_EQ(filter_if.epochs, 301);
   EXPECT_EQ(filter.summary.reinitializations, 0);
   // The default (auto) takes the second frequency here: L2C, L5, E5a/b, B2I/B3I are tracked.
