@@ -25,7 +25,7 @@ void MapAccumulator::add(const std::vector<Eigen::Vector3f>& points,
   for (size_t i = 0; i < points.size() && !full(); ++i) {
     if (!points[i].allFinite()) continue;
     if (voxel_m_ > 0.0) {
-      if (!occupied_.insert(voxel_key(points[i], voxel_m_)).second) continue;
+      if (!occupied_.insert(voxel_key(points[i], voxel_m_))) continue;
     }
     points_.push_back(points[i]);
     intensities_.push_back(i < intensities.size() ? intensities[i] : 0.f);

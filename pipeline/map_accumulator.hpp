@@ -4,9 +4,10 @@
 // (The mapping issue's GlobalMap with colour and OctoMap will replace it.)
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_set>
 #include <utility>
 #include <vector>
+
+#include "pipeline/flat_key_set.hpp"
 
 namespace livgo::pipeline {
 
@@ -26,7 +27,7 @@ class MapAccumulator {
  private:
   double voxel_m_;
   size_t max_points_;
-  std::unordered_set<uint64_t> occupied_;
+  FlatKeySet occupied_;
   std::vector<Eigen::Vector3f> points_;
   std::vector<float> intensities_;
   std::vector<std::pair<size_t, double>> frame_starts_;  // first point index, time
