@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 
 #include "estimator/lidar/voxel_key.hpp"
 
@@ -23,19 +22,38 @@ namespace {
 std::vector<size_t> one_per_voxel(const std::vector<Eigen::Vector3d>& positions,
                                   const std::vector<size_t>& candidates, double voxel_m,
                                   const Eigen::Vector3d& grid_offset) {
-  std::unordered_map<VoxelKey, std::pair<size_t, uint64_t>, VoxelKeyHash> chosen;
-  chosen.reserve(candidates.size());
-  for (const size_t i : candidates) {
+  // Open addressing over the candidates' own arrays (three allocations per scan instead of a
+  // hash node per point): table slots hold the index of the voxel's current winner.
+  const size_t n = candidates.size();
+  std::vector<VoxelKey> keys(n);
+  std::vector<uint64_t> draws(n);
+  size_t capacity = 16;
+  while (capacity < 2 * n) capacity *= 2;
+  const size_t mask = capacity - 1;
+  std::vector<std::int64_t> winner(capacity, -1);
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = candidates[k];
     const Eigen::Vector3d cell = ((positions[i] + grid_offset) / voxel_m).array().floor();
-    const VoxelKey key{static_cast<long long>(cell.x()), static_cast<long long>(cell.y()),
+    keys[k] = VoxelKey{static_cast<long long>(cell.x()), static_cast<long long>(cell.y()),
                        static_cast<long long>(cell.z())};
-    const uint64_t draw = splitmix64(i);
-    auto [it, inserted] = chosen.try_emplace(key, i, draw);
-    if (!inserted && draw < it->second.second) it->second = {i, draw};
+    draws[k] = splitmix64(i);
+    for (size_t h = VoxelKeyHash{}(keys[k]) & mask;; h = (h + 1) & mask) {
+      if (winner[h] < 0) {
+        winner[h] = static_cast<std::int64_t>(k);
+        break;
+      }
+      const size_t w = static_cast<size_t>(winner[h]);
+      if (keys[w] == keys[k]) {
+        if (draws[k] < draws[w]) winner[h] = static_cast<std::int64_t>(k);
+        break;
+      }
+    }
   }
   std::vector<size_t> keep;
-  keep.reserve(chosen.size());
-  for (const auto& entry : chosen) keep.push_back(entry.second.first);
+  keep.reserve(n);
+  for (const std::int64_t w : winner) {
+    if (w >= 0) keep.push_back(candidates[static_cast<size_t>(w)]);
+  }
   std::sort(keep.begin(), keep.end());
   return keep;
 }

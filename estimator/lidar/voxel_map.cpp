@@ -306,7 +306,7 @@ void VoxelMap::insert(const std::vector<MapPoint>& points) {
     if (!finite_point(point.position, point.covariance)) continue;
     const std::optional<VoxelKey> key = key_of(point.position, size);
     if (!key) continue;
-    std::unique_ptr<Node>& root = roots_[*key];
+    std::unique_ptr<Node>& root = roots_.at(*key);
     if (!root) root = std::make_unique<Node>(center_of(*key, size), 0.5 * size, 0);
     root->add(point, options_);
   }
@@ -321,8 +321,7 @@ std::optional<PlaneMatch> VoxelMap::match(const Eigen::Vector3d& position,
 
   Candidate best;
   const auto search_root = [&](const VoxelKey& k) {
-    const auto it = roots_.find(k);
-    if (it != roots_.end()) it->second->search(position, covariance, options_, best);
+    if (const Node* root = roots_.find(k)) root->search(position, covariance, options_, best);
   };
   search_root(*key);
   if (best.likelihood >= 0.0 && !options_.neighbours_always) return best.match;
@@ -347,16 +346,9 @@ std::optional<PlaneMatch> VoxelMap::match(const Eigen::Vector3d& position,
 std::size_t VoxelMap::remove_far_from(const Eigen::Vector3d& position) {
   if (!position.allFinite()) return 0;
   const double radius = options_.map_radius_m;
-  std::size_t dropped = 0;
-  for (auto it = roots_.begin(); it != roots_.end();) {
-    if ((center_of(it->first, options_.voxel_size) - position).norm() > radius) {
-      it = roots_.erase(it);
-      ++dropped;
-    } else {
-      ++it;
-    }
-  }
-  return dropped;
+  return roots_.erase_if([&](const VoxelKey& key, const Node&) {
+    return (center_of(key, options_.voxel_size) - position).norm() > radius;
+  });
 }
 
 std::size_t VoxelMap::root_voxel_count() const { return roots_.size(); }
@@ -364,14 +356,14 @@ std::size_t VoxelMap::root_voxel_count() const { return roots_.size(); }
 std::size_t VoxelMap::plane_count() const {
   std::size_t planes = 0;
   std::size_t stored = 0;
-  for (const auto& [key, root] : roots_) root->count(planes, stored);
+  roots_.for_each([&](const VoxelKey&, const Node& root) { root.count(planes, stored); });
   return planes;
 }
 
 std::size_t VoxelMap::point_count() const {
   std::size_t planes = 0;
   std::size_t stored = 0;
-  for (const auto& [key, root] : roots_) root->count(planes, stored);
+  roots_.for_each([&](const VoxelKey&, const Node& root) { root.count(planes, stored); });
   return stored;
 }
 

@@ -10,11 +10,11 @@
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
-#include <unordered_map>
 #include <vector>
 
 #include "core/config.hpp"
 #include "estimator/lidar/voxel_key.hpp"
+#include "estimator/lidar/voxel_table.hpp"
 
 namespace livgo::lidar {
 
@@ -129,7 +129,7 @@ class VoxelMap {
   struct Node;
 
   VoxelMapOptions options_;
-  std::unordered_map<VoxelKey, std::unique_ptr<Node>, VoxelKeyHash> roots_;
+  VoxelTable<Node> roots_;
 };
 
 }  // namespace livgo::lidar
