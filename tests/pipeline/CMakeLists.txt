@@ -2,17 +2,21 @@
 set(LIVGO_LIO_LOG ${CMAKE_CURRENT_BINARY_DIR}/campus_lio_log)
 add_test(NAME simulate.campus_lio_log
          COMMAND livgo simulate --scenario campus --duration 20 --seed 3 --force -o ${LIVGO_LIO_LOG})
-set_tests_properties(simulate.campus_lio_log PROPERTIES FIXTURES_SETUP campus_lio_log TIMEOUT 300)
+set_tests_properties(simulate.campus_lio_log PROPERTIES FIXTURES_SETUP "campus_lio_log;pipeline_logs"
+                     TIMEOUT 300)
 # The same walk with a GNSS clock 0.6 s ahead of the recorder (more than gnss.max_latency_s).
 set(LIVGO_OFFSET_LOG ${CMAKE_CURRENT_BINARY_DIR}/campus_offset_log)
 add_test(NAME simulate.campus_offset_log
          COMMAND livgo simulate --scenario campus --duration 20 --seed 3
                  --set scenario.gnss_time_offset_s=0.6 --force -o ${LIVGO_OFFSET_LOG})
-set_tests_properties(simulate.campus_offset_log PROPERTIES FIXTURES_SETUP campus_offset_log TIMEOUT 300)
+set_tests_properties(simulate.campus_offset_log PROPERTIES FIXTURES_SETUP pipeline_logs TIMEOUT 300)
 livgo_add_test(pipeline_tests
   SOURCES map_pipeline_test.cpp estimator_robustness_test.cpp lidar_register_test.cpp
   DEPS livgo_pipeline livgo_eval livgo_eval_suite livgo_ingest
-  PROPERTIES FIXTURES_REQUIRED "campus_lio_log;campus_offset_log")
+  # One fixture with both logs as setups: a list here would reach gtest_discover_tests split
+  # into words, and the second log's name became a property of its own (the offset test then
+  # ran before its log existed and skipped, silently, on a fresh clone).
+  PROPERTIES FIXTURES_REQUIRED pipeline_logs)
 target_compile_definitions(pipeline_tests PRIVATE LIVGO_LIO_LOG="${LIVGO_LIO_LOG}"
                            LIVGO_OFFSET_LOG="${LIVGO_OFFSET_LOG}")
 add_dependencies(pipeline_tests livgo)
