@@ -316,28 +316,7 @@ TEST(BadInput, MalformedGnssCommMessagesAreCounted) {
   EXPECT_FALSE(deserialize_message<livox_ros_driver::CustomMsg>(junk, sizeof junk));
 }
 
-rtk::ObservationFile small_obs_file() {
-  rtk::ObservationFile file;
-  file.station.marker_name = "TEST";
-  for (int k = 0; k < 4; ++k) {
-    GnssEpoch epoch;
-    epoch.t = Time::from_gpst_calendar(2024, 6, 24, 8, 20, 18.0 + k);
-    for (const SatelliteId sat :
-         {SatelliteId{GnssSystem::gps, 5}, SatelliteId{GnssSystem::galileo, 11}}) {
-      GnssObservation o;
-      o.sat = sat;
-      o.code = {{'1', 'C'}};
-      o.frequency_hz = 1575.42e6;
-      o.pseudorange_m = 2.1e7 + k;
-      o.carrier_phase_cycles = 1.1e8 + k;
-      o.doppler_hz = -100.0;
-      o.cn0_dbhz = 45.0;
-      epoch.observations.push_back(o);
-    }
-    file.epochs.push_back(epoch);
-  }
-  return file;
-}
+using test::small_obs_file;
 
 TEST(BadInput, MalformedRinexEpochLineNamesFileAndLine) {
   const auto dir = fresh_dir("rinex_malformed");

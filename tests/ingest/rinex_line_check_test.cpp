@@ -39,28 +39,7 @@ TEST(RinexLineCheck, RealRecordingsAreClean) {
   }
 }
 
-rtk::ObservationFile two_satellites(int epochs) {
-  rtk::ObservationFile file;
-  file.station.marker_name = "TEST";
-  for (int k = 0; k < epochs; ++k) {
-    GnssEpoch epoch;
-    epoch.t = Time::from_gpst_calendar(2024, 6, 24, 8, 20, 18.0 + k);
-    for (const SatelliteId sat :
-         {SatelliteId{GnssSystem::gps, 5}, SatelliteId{GnssSystem::galileo, 11}}) {
-      GnssObservation o;
-      o.sat = sat;
-      o.code = {{'1', 'C'}};
-      o.frequency_hz = 1575.42e6;
-      o.pseudorange_m = 21234567.125 + k;
-      o.carrier_phase_cycles = 111589123.5 + k;
-      o.doppler_hz = -100.0;
-      o.cn0_dbhz = 45.0;
-      epoch.observations.push_back(o);
-    }
-    file.epochs.push_back(epoch);
-  }
-  return file;
-}
+using test::small_obs_file;
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -74,7 +53,7 @@ std::size_t line_of(const std::string& text, std::size_t at) {
 TEST(RinexLineCheck, DamagedFieldDropsThatSatelliteOfThatEpoch) {
   const auto dir = test::fresh_dir("rinex_line_check");
   const std::string path = (dir / "damaged.obs").string();
-  rtk::write_rinex_obs(path, two_satellites(4));
+  rtk::write_rinex_obs(path, small_obs_file(4));
   std::string text = slurp(path);
   EXPECT_TRUE(check_text(text).empty());
   // The third epoch's GPS pseudorange "  21234569.125" gets a damaged digit.
@@ -111,7 +90,7 @@ TEST(RinexLineCheck, DamagedFieldDropsThatSatelliteOfThatEpoch) {
 TEST(RinexLineCheck, CutEpochsExtraFieldsAndStrayLinesAreReported) {
   const auto dir = test::fresh_dir("rinex_line_check_cut");
   const std::string path = (dir / "cut.obs").string();
-  rtk::write_rinex_obs(path, two_satellites(3));
+  rtk::write_rinex_obs(path, small_obs_file(3));
   const std::string text = slurp(path);
   // The second epoch loses its last satellite line.
   std::size_t second = text.find("\n>", text.find("\n>") + 1);

@@ -33,30 +33,9 @@
 namespace livgo::ingest {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
-template <class T>
-void put(Bytes& b, std::size_t at, T value) {
-  std::memcpy(b.data() + at, &value, sizeof value);  // UBX is little endian, like x86
-}
-
-Bytes frame(std::uint8_t cls, std::uint8_t id, const Bytes& payload) {
-  Bytes out = {0xB5,
-               0x62,
-               cls,
-               id,
-               static_cast<std::uint8_t>(payload.size() & 0xFF),
-               static_cast<std::uint8_t>(payload.size() >> 8)};
-  out.insert(out.end(), payload.begin(), payload.end());
-  std::uint8_t a = 0, b = 0;
-  for (std::size_t i = 2; i < out.size(); ++i) {
-    a = static_cast<std::uint8_t>(a + out[i]);
-    b = static_cast<std::uint8_t>(b + a);
-  }
-  out.push_back(a);
-  out.push_back(b);
-  return out;
-}
+using test::Bytes;
+using test::put;
+const auto frame = test::ubx_frame;
 
 // One RXM-RAWX epoch with G05 L1C/A, as in ubx_source_test.cpp: gives the receiver time.
 Bytes rawx(double tow, std::uint16_t week) {
