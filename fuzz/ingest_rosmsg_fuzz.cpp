@@ -19,22 +19,12 @@ using livgo::ingest::ConversionNotes;
 using livgo::ingest::RosWireLayout;
 
 template <class Message>
-const RosWireLayout& layout() {
-  static const RosWireLayout parsed = *RosWireLayout::parse(
-      ros::message_traits::datatype<Message>(), ros::message_traits::definition<Message>());
-  return parsed;
-}
-
-template <class Message>
 bool decode(const std::uint8_t* data, std::size_t size, Message& msg) {
-  if (layout<Message>().check(data, size)) return false;
-  std::vector<std::uint8_t> copy(data, data + size);  // IStream wants a mutable buffer
-  ros::serialization::IStream in(copy.data(), static_cast<std::uint32_t>(copy.size()));
-  try {
-    ros::serialization::deserialize(in, msg);
-  } catch (const std::exception&) {
-    std::abort();  // the check passed bytes that ROS cannot read: the check is wrong
-  }
+  const RosWireLayout* layout = livgo::ingest::compiled_layout<Message>();
+  if (!layout) std::abort();
+  if (layout->check(data, size)) return false;
+  // The check passed bytes that roscpp cannot read: the check is wrong.
+  if (livgo::ingest::deserialize_checked<Message>(nullptr, data, size, msg)) std::abort();
   return true;
 }
 

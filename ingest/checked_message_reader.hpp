@@ -38,26 +38,19 @@ class CheckedMessageReader {
     try {
       buffer_.resize(m.size());
       ros::serialization::OStream out(buffer_.data(), static_cast<std::uint32_t>(buffer_.size()));
-      m.write(out);
-      if (const RosWireLayout* layout = layout_of(m)) {
-        if (auto why = layout->check(buffer_.data(), buffer_.size())) {
-          notes.rejected = kCorruptMessage;
-          detail = *why;
-          return nullptr;
-        }
-      }
-      auto msg = boost::make_shared<Message>();
-      ros::serialization::IStream in(buffer_.data(), static_cast<std::uint32_t>(buffer_.size()));
-      ros::serialization::deserialize(in, *msg);
-      return msg;
-    } catch (const std::bad_alloc&) {
-      notes.rejected = kCorruptMessage;
-      detail = "length fields too large";
+      m.write(out);  // throws on a corrupt chunk
     } catch (const std::exception& e) {
       notes.rejected = kCorruptMessage;
       detail = e.what();
+      return nullptr;
     }
-    return nullptr;
+    auto msg = boost::make_shared<Message>();
+    if (auto why = deserialize_checked(layout_of(m), buffer_.data(), buffer_.size(), *msg)) {
+      notes.rejected = kCorruptMessage;
+      detail = *why;
+      return nullptr;
+    }
+    return msg;
   }
 
   template <class Message>

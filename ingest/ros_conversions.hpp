@@ -91,21 +91,41 @@ std::optional<IonoParameters> iono_from_gnss_comm(const gnss_comm::StampedFloat6
 std::optional<NavSatFix> fix_from_ros(const sensor_msgs::NavSatFix& msg, double bag_to_gps_s,
                                       ConversionNotes& notes);
 
-// ROS1 wire bytes -> message; nullopt when the bytes are short or inconsistent (checked
-// against the type's layout first, so no array is sized from a corrupt length).
+// ROS1 wire bytes -> `msg`, checked against `layout` first (null: unchecked) so that roscpp
+// sizes no array from a corrupt length; nullopt on success, otherwise what is wrong.
 template <class Message>
-std::optional<Message> deserialize_message(const std::uint8_t* data, std::size_t size) {
-  static const std::optional<RosWireLayout> layout = RosWireLayout::parse(
-      ros::message_traits::datatype<Message>(), ros::message_traits::definition<Message>());
-  if (layout && layout->check(data, size)) return std::nullopt;
-  Message msg;
+std::optional<std::string> deserialize_checked(const RosWireLayout* layout,
+                                               const std::uint8_t* data, std::size_t size,
+                                               Message& msg) {
+  if (layout) {
+    if (auto why = layout->check(data, size)) return why;
+  }
   try {
+    // IStream only reads, but takes a mutable pointer.
     ros::serialization::IStream stream(const_cast<std::uint8_t*>(data),
                                        static_cast<std::uint32_t>(size));
     ros::serialization::deserialize(stream, msg);
-  } catch (const std::exception&) {
-    return std::nullopt;
+  } catch (const std::bad_alloc&) {
+    return std::string("length fields too large");
+  } catch (const std::exception& e) {
+    return std::string(e.what());
   }
+  return std::nullopt;
+}
+
+// The layout of the compiled message type's own definition (null if it could not be parsed).
+template <class Message>
+const RosWireLayout* compiled_layout() {
+  static const std::optional<RosWireLayout> layout = RosWireLayout::parse(
+      ros::message_traits::datatype<Message>(), ros::message_traits::definition<Message>());
+  return layout ? &*layout : nullptr;
+}
+
+// ROS1 wire bytes -> message; nullopt when the bytes are short or inconsistent.
+template <class Message>
+std::optional<Message> deserialize_message(const std::uint8_t* data, std::size_t size) {
+  Message msg;
+  if (deserialize_checked(compiled_layout<Message>(), data, size, msg)) return std::nullopt;
   return msg;
 }
 

@@ -19,8 +19,6 @@ const std::map<std::string, std::size_t>& builtin_sizes() {
   return sizes;
 }
 
-constexpr int kMaxDepth = 16;  // ROS messages nest a few levels; a cycle would not end
-
 struct Field {
   std::string name;
   std::size_t builtin_size = 0;  // > 0: fixed-size builtin
@@ -62,10 +60,10 @@ struct RosWireLayout::Impl {
     std::size_t left() const { return size - pos; }
   };
 
-  std::optional<std::string> walk(int type, Cursor& c, int depth) const;
-  std::optional<std::string> walk_field(const Field& f, Cursor& c, int depth) const;
-  std::optional<std::string> elements(const Field& f, std::uint64_t count, Cursor& c,
-                                      int depth) const;
+  // parse() refuses types that contain themselves, so the recursion ends.
+  std::optional<std::string> walk(int type, Cursor& c) const;
+  std::optional<std::string> walk_field(const Field& f, Cursor& c) const;
+  std::optional<std::string> elements(const Field& f, std::uint64_t count, Cursor& c) const;
 };
 
 namespace {
@@ -83,7 +81,7 @@ std::string too_short(const Field& f, std::uint64_t count, std::size_t each, boo
 }  // namespace
 
 std::optional<std::string> RosWireLayout::Impl::elements(const Field& f, std::uint64_t count,
-                                                         Cursor& c, int depth) const {
+                                                         Cursor& c) const {
   std::size_t each = f.builtin_size;
   if (f.is_string) {
     each = 0;
@@ -109,15 +107,14 @@ std::optional<std::string> RosWireLayout::Impl::elements(const Field& f, std::ui
                std::to_string(c.pos) + ", " + std::to_string(c.left()) + " bytes left";
       }
       c.pos += n;
-    } else if (auto why = walk(f.message, c, depth + 1)) {
+    } else if (auto why = walk(f.message, c)) {
       return why;
     }
   }
   return std::nullopt;
 }
 
-std::optional<std::string> RosWireLayout::Impl::walk_field(const Field& f, Cursor& c,
-                                                           int depth) const {
+std::optional<std::string> RosWireLayout::Impl::walk_field(const Field& f, Cursor& c) const {
   std::uint64_t count = 1;
   if (f.array == Field::Array::fixed) count = f.fixed_count;
   if (f.array == Field::Array::variable) {
@@ -127,13 +124,12 @@ std::optional<std::string> RosWireLayout::Impl::walk_field(const Field& f, Curso
     c.pos += 4;
     count = n;
   }
-  return elements(f, count, c, depth);
+  return elements(f, count, c);
 }
 
-std::optional<std::string> RosWireLayout::Impl::walk(int type, Cursor& c, int depth) const {
-  if (depth > kMaxDepth) return "message types nest too deep";
+std::optional<std::string> RosWireLayout::Impl::walk(int type, Cursor& c) const {
   for (const Field& f : types[type].fields) {
-    if (auto why = walk_field(f, c, depth)) return why;
+    if (auto why = walk_field(f, c)) return why;
   }
   return std::nullopt;
 }
@@ -272,7 +268,7 @@ std::optional<RosWireLayout> RosWireLayout::parse(const std::string& type,
 std::optional<std::string> RosWireLayout::check(const std::uint8_t* data,
                                                 std::size_t size) const {
   Impl::Cursor c{data, size};
-  if (auto why = impl_->walk(0, c, 0)) return why;
+  if (auto why = impl_->walk(0, c)) return why;
   if (c.pos != size) {
     return std::to_string(size - c.pos) + " bytes after the end of the " + impl_->types[0].name +
            " message";

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "ingest/ros_conversions.hpp"
 #include "ingest/checked_message_reader.hpp"
+#include "ingest/ros_conversions.hpp"
 
 namespace livgo::ingest {
 
@@ -73,6 +73,8 @@ void RosbagSourceOptions::bind(ConfigSection& s) {
 }
 
 struct RosbagSource::Impl {
+  explicit Impl(const std::string& bag_path) : path(bag_path), reader(bag_path) {}
+
   std::string path;
   RosbagSourceOptions options;
   rosbag::Bag bag;
@@ -84,7 +86,7 @@ struct RosbagSource::Impl {
   std::size_t corrupt_messages = 0;
   SourceSummary summary;
   std::map<std::string, std::string> type_of;  // every topic of the bag
-  std::unique_ptr<CheckedMessageReader> reader;  // made when the path is known
+  CheckedMessageReader reader;
 
   // A message read from the bag whose conversion may still be running: JPEG/PNG decoding, most
   // of a camera bag's cost, runs on worker threads while the bag reading goes on; results are
@@ -164,7 +166,7 @@ void RosbagSource::Impl::detect_unit() {
       if (static_cast<int>(samples.size()) >= options.accel_detect_samples) break;
       ConversionNotes notes;
       std::string detail;
-      const auto msg = reader->read<sensor_msgs::Imu>(m, notes, detail);
+      const auto msg = reader.read<sensor_msgs::Imu>(m, notes, detail);
       if (!msg) break;
       const auto& a = msg->linear_acceleration;
       samples.emplace_back(a.x, a.y, a.z);
@@ -186,7 +188,6 @@ void RosbagSource::Impl::detect_unit() {
   accel_scale_value = accel_scale(unit);
 }
 
-
 RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstance& m) {
   const std::string& type = m.getDataType();
   const double offset = options.time.bag_to_gps_s;
@@ -201,20 +202,20 @@ RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstan
   auto& detail = c.detail;
   auto& data = c.data;
   if (type == "sensor_msgs/Imu") {
-    if (auto msg = reader->read<sensor_msgs::Imu>(m, notes, detail))
+    if (auto msg = reader.read<sensor_msgs::Imu>(m, notes, detail))
       data = wrap(imu_from_ros(*msg, offset, accel_scale_value, notes));
   } else if (type == "livox_ros_driver/CustomMsg") {
-    if (auto msg = reader->read<livox_ros_driver::CustomMsg>(m, notes, detail))
+    if (auto msg = reader.read<livox_ros_driver::CustomMsg>(m, notes, detail))
       data = wrap(lidar_from_livox(*msg, offset, notes));
   } else if (type == "livox_ros_driver2/CustomMsg") {
-    if (auto msg = reader->read<livox_ros_driver2::CustomMsg>(m, notes, detail))
+    if (auto msg = reader.read<livox_ros_driver2::CustomMsg>(m, notes, detail))
       data = wrap(lidar_from_livox(*msg, offset, notes));
   } else if (type == "sensor_msgs/PointCloud2") {
-    if (auto msg = reader->read<sensor_msgs::PointCloud2>(m, notes, detail))
+    if (auto msg = reader.read<sensor_msgs::PointCloud2>(m, notes, detail))
       data = wrap(lidar_from_pointcloud2(*msg, offset, notes));
   } else if (type == "sensor_msgs/CompressedImage") {
     // Deserialised here (rosbag is not thread-safe), decoded on a worker.
-    if (auto msg = reader->read<sensor_msgs::CompressedImage>(m, notes, detail)) {
+    if (auto msg = reader.read<sensor_msgs::CompressedImage>(m, notes, detail)) {
       p.decoding = std::async(std::launch::async, [msg, offset] {
         Converted out;
         try {
@@ -228,22 +229,22 @@ RosbagSource::Impl::Pending RosbagSource::Impl::read(const rosbag::MessageInstan
       return p;
     }
   } else if (type == "sensor_msgs/Image") {
-    if (auto msg = reader->read<sensor_msgs::Image>(m, notes, detail))
+    if (auto msg = reader.read<sensor_msgs::Image>(m, notes, detail))
       data = wrap(image_from_ros(*msg, offset, notes));
   } else if (type == "gnss_comm/GnssMeasMsg") {
-    if (auto msg = reader->read<gnss_comm::GnssMeasMsg>(m, notes, detail))
+    if (auto msg = reader.read<gnss_comm::GnssMeasMsg>(m, notes, detail))
       data = wrap(epoch_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/GnssEphemMsg") {
-    if (auto msg = reader->read<gnss_comm::GnssEphemMsg>(m, notes, detail))
+    if (auto msg = reader.read<gnss_comm::GnssEphemMsg>(m, notes, detail))
       data = wrap(ephemeris_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/GnssGloEphemMsg") {
-    if (auto msg = reader->read<gnss_comm::GnssGloEphemMsg>(m, notes, detail))
+    if (auto msg = reader.read<gnss_comm::GnssGloEphemMsg>(m, notes, detail))
       data = wrap(glonass_ephemeris_from_gnss_comm(*msg, notes));
   } else if (type == "gnss_comm/StampedFloat64Array") {
-    if (auto msg = reader->read<gnss_comm::StampedFloat64Array>(m, notes, detail))
+    if (auto msg = reader.read<gnss_comm::StampedFloat64Array>(m, notes, detail))
       data = wrap(iono_from_gnss_comm(*msg, gnss_header_offset, notes));
   } else if (type == "sensor_msgs/NavSatFix") {
-    if (auto msg = reader->read<sensor_msgs::NavSatFix>(m, notes, detail))
+    if (auto msg = reader.read<sensor_msgs::NavSatFix>(m, notes, detail))
       data = wrap(fix_from_ros(*msg, gnss_header_offset, notes));
   } else {
     notes.rejected = "unsupported message type " + type;
@@ -303,9 +304,7 @@ std::optional<SensorMessage> RosbagSource::Impl::finish(Pending& p) {
 }
 
 RosbagSource::RosbagSource(const std::string& path, const RosbagSourceOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  impl_->path = path;
-  impl_->reader = std::make_unique<CheckedMessageReader>(path);
+    : impl_(std::make_unique<Impl>(path)) {
   impl_->options = options;
   impl_->summary.path = path;
   impl_->summary.format = "rosbag1";

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "estimator/lidar/voxel_key.hpp"
+
 namespace livgo::pipeline {
 
 class FlatKeySet {
@@ -27,11 +29,9 @@ class FlatKeySet {
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 
+  // Mixed: packed voxel keys differ in few, high bits.
   std::size_t slot_of(std::uint64_t key) const {
-    // splitmix64's finaliser: packed voxel keys differ in few, high bits.
-    key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    key = (key ^ (key >> 27)) * 0x94d049bb133111ebULL;
-    return static_cast<std::size_t>(key ^ (key >> 31)) & mask_;
+    return static_cast<std::size_t>(lidar::splitmix64(key)) & mask_;
   }
   void grow() {
     std::vector<std::uint64_t> old = std::move(slots_);

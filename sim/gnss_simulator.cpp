@@ -416,7 +416,7 @@ struct GnssSimulator::Impl {
     const double mask = options.elevation_mask_deg * kPi / 180.0;
     for (Channel& ch : channels) {
       auto geometry = solve_geometry(*nav, klobuchar, ch.sat, t, t, -dtr, rx, 0.0);
-      if (!geometry || !geometry->sat.healthy || geometry->look.elevation_rad <= 0.0) {
+      if (!geometry || !geometry->sat.healthy() || geometry->look.elevation_rad <= 0.0) {
         ch.mode = Mode::none;
         ch.blocked = false;
         continue;

@@ -283,7 +283,6 @@ SatelliteState state_from(SatelliteId sat, const Evaluation& at, const Evaluatio
   state.clock_bias_s = at.clock_s;
   state.clock_drift_sps = (later.clock_s - at.clock_s) / kDifferenceStep;
   state.variance_m2 = later.variance_m2;  // ephpos keeps the second call's (the same value)
-  state.healthy = health == 0;
   state.health_flags = health;
   return state;
 }

@@ -21,7 +21,7 @@
 //   (500 m for NAPA). A record with A <= 0 gives the all-zero state RTKLIB gives.
 // - GLONASS: clock -taun + gamn (t - toe), orbit by RK4 steps of 60 s of the PZ-90 J2 model
 //   with the broadcast luni-solar acceleration, variance (5 m)^2.
-// - healthy is the selected record's health flag == 0 (satpos reports it as svh).
+// - health_flags is the selected record's health word (satpos reports it as svh).
 // Not reproduced: SBAS (nullopt here; satellite_state() asks RTKLIB for those), and a Kepler
 // iteration that does not converge, where RTKLIB returns uninitialised values (nullopt here).
 #include <optional>

@@ -59,7 +59,6 @@ std::optional<SatelliteState> rtklib_satellite_state(const Navigation& navigatio
   state.clock_bias_s = dts[0];
   state.clock_drift_sps = dts[1];
   state.variance_m2 = var;
-  state.healthy = svh == 0;
   state.health_flags = svh;
   return state;
 }

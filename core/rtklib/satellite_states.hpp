@@ -21,8 +21,12 @@ struct SatelliteState {
   double clock_bias_s = 0.0;     // incl. relativistic correction, excl. TGD/BGD
   double clock_drift_sps = 0.0;  // s/s
   double variance_m2 = 0.0;      // orbit + clock variance from URA/SISA
-  bool healthy = false;          // broadcast health flag is 0
   int health_flags = 0;          // the broadcast health word (RTKLIB's svh)
+  // Usable as RTKLIB's satexclude judges it: no health bit set, except that QZSS's bit 0 (the
+  // L1C/B signal's health, formerly LEX) says nothing about the satellite.
+  bool healthy() const {
+    return (sat.system == GnssSystem::qzss ? health_flags & 0xFE : health_flags) == 0;
+  }
 };
 
 // The state at `transmit_time` (GPST) from the ephemeris RTKLIB selects for `ephemeris_time`

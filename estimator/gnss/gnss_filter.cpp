@@ -89,9 +89,9 @@ PriorFactor factor_prior(const FilterMatrix& P, const AnchorCross* cross,
 }
 
 struct WeightedSolve {
-  Eigen::MatrixXd K;         // 11 x m gain of the state
-  FilterMatrix P_post;       // posterior state covariance
-  AnchorCross cross_post;    // posterior state-anchor covariance (with the anchor only)
+  Eigen::MatrixXd U;               // W [H G] F of the rows used
+  Eigen::VectorXd w;               // their W = R^-1/2
+  Eigen::LLT<Eigen::MatrixXd> llt;  // of I + U^T U
   Eigen::VectorXd dx;
   // The anchor's share of the correction (the joint update would move it too): the residual
   // after the update is r - H dx - G da, even though the anchor itself stays fixed.
@@ -123,24 +123,25 @@ bool solve_weighted(const Rows& rows, const std::vector<double>& weight, const P
     if (prior.with_anchor) WH.row(k).tail<kAnchorSize>() = w[k] * rows.G[i];
     Wr[k] = w[k] * rows.residual[i];
   }
-  const Eigen::MatrixXd U = WH * prior.F;
-  Eigen::MatrixXd M = U.transpose() * U;
+  out.U = WH * prior.F;
+  out.w = w;
+  Eigen::MatrixXd M = out.U.transpose() * out.U;
   M.diagonal().array() += 1.0;
-  const Eigen::LLT<Eigen::MatrixXd> llt(M);
-  if (llt.info() != Eigen::Success) return false;
-  const Eigen::MatrixXd gain = prior.F * llt.solve(U.transpose());  // n x m, times W
-  const Eigen::VectorXd dy = gain * Wr;
+  out.llt.compute(M);
+  if (out.llt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd dy = prior.F * out.llt.solve(out.U.transpose() * Wr);
   out.dx = dy.head<kFilterStateSize>();
-  out.K = gain.topRows<kFilterStateSize>() * w.asDiagonal();
-  const Eigen::MatrixXd posterior = prior.F * llt.solve(prior.F.transpose());
-  out.P_post = posterior.topLeftCorner<kFilterStateSize, kFilterStateSize>();
   if (prior.with_anchor) {
     out.da = dy.tail<kAnchorSize>();
-    out.cross_post = posterior.topRightCorner<kFilterStateSize, kAnchorSize>();
   } else {
     out.da.resize(0);
   }
-  return out.dx.allFinite() && out.P_post.allFinite();
+  return out.dx.allFinite();
+}
+
+// The joint posterior F (I + U^T U)^-1 F^T of the final solve (not of every re-weighting).
+Eigen::MatrixXd joint_posterior(const PriorFactor& prior, const WeightedSolve& solve) {
+  return prior.F * solve.llt.solve(prior.F.transpose());
 }
 
 // S_ii of one row: H P H^T + V, plus the anchor terms 2 H X G^T + G Pa G^T for TDCP.
@@ -216,6 +217,8 @@ RobustResult robust_update(const Rows& rows, const GnssFilterOptions& options,
     ok = solve_weighted(rows, weight, prior, solve);
   }
   if (!ok) return result;
+  const Eigen::MatrixXd posterior = joint_posterior(prior, solve);
+  if (!posterior.allFinite()) return result;
   for (size_t i = 0; i < n; ++i) {
     result.weight[i] = weight[i];
     result.outcome[i] = !gated_in[i]       ? Outcome::gate
@@ -226,16 +229,22 @@ RobustResult robust_update(const Rows& rows, const GnssFilterOptions& options,
   x += solve.dx;
   if (cross) {
     if (with_anchor) {
-      *cross = solve.cross_post;  // X - K (H X + G Pa), from the joint posterior
+      // X - K (H X + G Pa), from the joint posterior.
+      *cross = posterior.topRightCorner<kFilterStateSize, kAnchorSize>();
     } else {
-      // The anchor is outside these rows: cov(x+, anchor) = (I - K H) X.
+      // The anchor is outside these rows: cov(x+, anchor) = (I - K H) X, with the gain
+      // K = F (I + U^T U)^-1 U^T W (its state rows).
+      const Eigen::MatrixXd K =
+          (prior.F * solve.llt.solve(solve.U.transpose())).topRows<kFilterStateSize>() *
+          solve.w.asDiagonal();
       Eigen::MatrixXd HX(static_cast<Eigen::Index>(solve.rows.size()), kAnchorSize);
       for (size_t k = 0; k < solve.rows.size(); ++k)
         HX.row(static_cast<Eigen::Index>(k)) = rows.H[solve.rows[k]] * (*cross);
-      *cross -= solve.K * HX;
+      *cross -= K * HX;
     }
   }
-  P = (0.5 * (solve.P_post + solve.P_post.transpose())).eval();
+  const FilterMatrix P_post = posterior.topLeftCorner<kFilterStateSize, kFilterStateSize>();
+  P = (0.5 * (P_post + P_post.transpose())).eval();
   result.applied = true;
   return result;
 }

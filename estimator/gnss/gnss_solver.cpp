@@ -156,11 +156,13 @@ GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
   const size_t n = observations.epochs.size();
   result.solutions.reserve(n);
   if (progress) progress->begin_stage("gnss solve", 0.0, 1.0);
+  // The choice decides; spp.iono_free (the SPP's own switch, shared with the fusion) only
+  // forces it on under `auto`.
   SppOptions spp_options = options.spp;
   spp_options.iono_free =
-      options.iono_free == IonoFreeChoice::on || options.spp.iono_free ||
+      options.iono_free == IonoFreeChoice::on ||
       (options.iono_free == IonoFreeChoice::automatic &&
-       tracks_civil_second_frequency(observations.epochs));
+       (options.spp.iono_free || tracks_civil_second_frequency(observations.epochs)));
   summary.iono_free = spp_options.iono_free;
   GnssFilter filter(navigation, spp_options, options.filter);
   std::map<std::string, int> failures;  // epochs without a solution, by status

@@ -28,7 +28,7 @@ const char* to_string(SolveMode mode);
 //     receivers) stays single-frequency, its noise tripled by the combination costs more
 //     than the broadcast model's residual at SPP level (GEONET 0759: 0.52 m horizontal
 //     single-frequency, 1.06 m iono-free).
-//   on / off: as said; spp.iono_free = true also means on.
+//   on / off: as said, whatever spp.iono_free says; under auto, spp.iono_free = true means on.
 enum class IonoFreeChoice : std::uint8_t { automatic, on, off };
 
 // True when at least half of the satellites in the first `epochs` epochs carry a civil

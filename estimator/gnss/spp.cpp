@@ -13,14 +13,6 @@ namespace livgo::gnss {
 
 namespace {
 
-// As RTKLIB's satexclude: QZSS's bit 0 is the L1C/B (formerly LEX) signal's health, not the
-// satellite's; every other set bit excludes the satellite.
-bool usable_health(const rtk::SatelliteState& state) {
-  const int flags = state.sat.system == GnssSystem::qzss ? state.health_flags & 0xFE
-                                                         : state.health_flags;
-  return flags == 0;
-}
-
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
@@ -548,7 +540,7 @@ SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
       report.satellite = satellite;
       if (!satellite) {
         report.exclusion = Exclusion::no_ephemeris;
-      } else if (!usable_health(satellite->state) ||
+      } else if (!satellite->state.healthy() ||
                  satellite->state.variance_m2 > options.max_ephemeris_variance_m2) {
         report.exclusion = Exclusion::unhealthy;
       } else if (apply_mask(options.mask, code->cn0_dbhz, kPi / 2.0) == MaskResult::low_cn0) {

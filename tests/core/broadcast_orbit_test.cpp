@@ -81,8 +81,8 @@ std::string mismatch(const std::optional<rtk::SatelliteState>& ours,
   if (ours->variance_m2 != rtklib->variance_m2) {
     out << " variance " << ours->variance_m2 << " vs " << rtklib->variance_m2 << ";";
   }
-  if (ours->healthy != rtklib->healthy) {
-    out << " healthy " << ours->healthy << " vs " << rtklib->healthy << ";";
+  if (ours->health_flags != rtklib->health_flags) {
+    out << " health " << ours->health_flags << " vs " << rtklib->health_flags << ";";
   }
   if (ours->sat != rtklib->sat) out << " satellite " << ours->sat.to_string() << ";";
   return out.str();
@@ -115,7 +115,7 @@ class Comparison {
       ++without_ephemeris_;
     } else {
       ++states_;
-      if (!rtklib->healthy) ++unhealthy_;
+      if (rtklib->health_flags != 0) ++unhealthy_;
     }
   }
 
@@ -339,7 +339,7 @@ TEST(BroadcastOrbit, OtherOrbitsSelectionsAndFlagsMatchRtklib) {
   const auto sick_state =
       rtk::broadcast_satellite_state(navigation, *SatelliteId::parse("G20"), t, t);
   ASSERT_TRUE(sick_state);
-  EXPECT_FALSE(sick_state->healthy);
+  EXPECT_FALSE(sick_state->healthy());
   EXPECT_FALSE(rtk::broadcast_satellite_state(navigation, *SatelliteId::parse("E30"), t, t));
   const auto sisa = rtk::broadcast_satellite_state(navigation, *SatelliteId::parse("E17"), t, t);
   ASSERT_TRUE(sisa);
@@ -376,3 +376,24 @@ TEST(BroadcastOrbit, GeonetNavigationFilesMatchRtklib) {
 
 }  // namespace
 }  // namespace livgo
+
+namespace livgo::rtk {
+namespace {
+
+// RTKLIB's satexclude masks QZSS's bit 0 (its L1C/B signal's health); every other bit counts.
+TEST(SatelliteHealth, QzssBitZeroIsNotTheSatellites) {
+  SatelliteState s;
+  s.sat = SatelliteId{GnssSystem::qzss, 2};
+  s.health_flags = 1;
+  EXPECT_TRUE(s.healthy());
+  s.health_flags = 3;
+  EXPECT_FALSE(s.healthy());
+  s.sat = SatelliteId{GnssSystem::gps, 2};
+  s.health_flags = 1;
+  EXPECT_FALSE(s.healthy());
+  s.health_flags = 0;
+  EXPECT_TRUE(s.healthy());
+}
+
+}  // namespace
+}  // namespace livgo::rtk

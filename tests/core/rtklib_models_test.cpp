@@ -293,7 +293,7 @@ TEST(SatelliteStates, RadiusSpeedAndContinuity) {
       const Time t = kEpoch.add_seconds(dt);
       const auto s = rtk::satellite_state(nav, sat, t);
       ASSERT_TRUE(s) << sat.to_string();
-      EXPECT_TRUE(s->healthy);
+      EXPECT_TRUE(s->healthy());
       EXPECT_EQ(s->sat, sat);
       // Within the orbit's eccentricity (<= 0.0046 here: 125 km) plus harmonic terms.
       EXPECT_NEAR(s->position_ecef.norm(), e.radius_m, 200e3) << sat.to_string();
@@ -336,7 +336,7 @@ TEST(SatelliteStates, NoEphemerisMeansNothing) {
   const auto unhealthy = rtk::make_navigation(records, {}, {});
   const auto s = rtk::satellite_state(unhealthy, SatelliteId{GnssSystem::gps, 1}, kEpoch);
   ASSERT_TRUE(s);
-  EXPECT_FALSE(s->healthy);
+  EXPECT_FALSE(s->healthy());
 }
 
 TEST(SatelliteStates, SignalsAndCodeBiases) {

@@ -189,10 +189,7 @@ gnss::GnssSolverOptions load_options(const SolveArgs& args) {
   if (!args.mode.empty())
     options.mode = args.mode == "spp" ? gnss::SolveMode::spp : gnss::SolveMode::filter;
   if (args.iono_free) options.iono_free = gnss::IonoFreeChoice::on;
-  if (args.single_frequency) {
-    options.iono_free = gnss::IonoFreeChoice::off;
-    options.spp.iono_free = false;
-  }
+  if (args.single_frequency) options.iono_free = gnss::IonoFreeChoice::off;
   return options;
 }
 
