@@ -124,6 +124,7 @@ void Estimator::feed_gnss(const GnssEpoch& epoch) {
         << " deg, lever arm [" << g.alignment.lever_arm.transpose() << "] m, residual rms "
         << g.alignment.rms_m << " m over " << g.alignment.samples << " epochs";
       events_.push_back(o.str());
+      gnss_->anchor_to_newest_fix(state_, covariance_);
     }
     return;
   }

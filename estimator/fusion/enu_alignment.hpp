@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/config.hpp"
+#include "estimator/esikf/state.hpp"
 
 namespace livgo::fusion {
 
@@ -68,5 +69,15 @@ AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
                              const Eigen::Vector3d& gravity_G,
                              const Eigen::Vector3d& lever_arm_guess,
                              const AlignmentOptions& options);
+
+// The filter's state just after the georeference. The alignment absorbed the odometry's
+// accumulated position error (in a weakly constrained start, metres of dead reckoning), so
+// what the state's position is uncertain by in ENU is now the alignment's misfit (rms_m), not
+// correlated with its velocity or attitude errors: the position's rows and columns of P are
+// replaced by that. Then the position is updated with `fix`, the newest GNSS-only position:
+// the least-squares fit is worst at the ends of its window, where the state is. The misfit of
+// `fix` is an offset that also holds for x a few tens of milliseconds away.
+void condition_on_fix(const AlignmentResult& alignment, const AlignmentSample& fix,
+                      esikf::State& x, esikf::Covariance& P);
 
 }  // namespace livgo::fusion

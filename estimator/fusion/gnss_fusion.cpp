@@ -275,6 +275,7 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   g.time_calibration = offset;
   g.alignment = alignment;
   g.initialized_at = now_gnss.add_seconds(-offset.offset_s);
+  g.newest_fix = samples.back();
   georeference_ = g;
   G_to_ecef_ = gnss::local_to_ecef(alignment.E_R_G, alignment.E_p_G, *enu_);
   bootstrap_status_.clear();
@@ -286,6 +287,10 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   livo_.clear();
   if (!options_.refine_alignment) bootstrap_filter_.reset();
   return true;
+}
+
+void GnssFusion::anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P) const {
+  condition_on_fix(georeference_->alignment, georeference_->newest_fix, x, P);
 }
 
 Time GnssFusion::livo_time(const GnssEpoch& epoch) const {

@@ -108,6 +108,7 @@ struct Georeference {
   TimeOffsetEstimate time_calibration;
   AlignmentResult alignment;  // E_R_G, E_p_G, lever arm and their covariance
   Time initialized_at;        // LIVO time
+  AlignmentSample newest_fix;  // the bootstrap's newest GNSS-only position and its LIVO pose
 };
 
 enum class FusionMode : std::uint8_t { none, A, B };
@@ -166,6 +167,10 @@ class GnssFusion {
   // gravity. Returns true when this call georeferenced the run.
   void add_livo(const LivoSample& sample);
   bool add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector3d& gravity_G);
+
+  // Right after the georeference: the state conditioned on the bootstrap's newest GNSS-only
+  // position (see condition_on_fix).
+  void anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P) const;
 
   // The LIVO time of a GNSS epoch (after the georeference).
   Time livo_time(const GnssEpoch& epoch) const;

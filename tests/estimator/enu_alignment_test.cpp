@@ -6,6 +6,8 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/lie.hpp"
 #include "estimator/fusion/enu_alignment.hpp"
 
@@ -212,6 +214,80 @@ TEST(EnuAlignment, OptionsBindYaml) {
   EXPECT_TRUE(o.estimate_lever_arm);
   EXPECT_EQ(o.outlier_sigmas, 5.0);
   EXPECT_EQ(o.min_path_m, AlignmentOptions{}.min_path_m);
+}
+
+// Right after the georeference: the state's position is moved toward the newest GNSS-only
+// fix by the Kalman weight of the alignment's misfit against the fix's covariance, and loses
+// the odometry's correlations (velocity and attitude stay where they were).
+TEST(ConditionOnFix, MovesThePositionByTheKalmanWeightAndDecorrelatesIt) {
+  namespace idx = esikf::idx;
+  AlignmentResult a;
+  a.E_R_G = rot_z(0.3);
+  a.E_p_G = Eigen::Vector3d(1.0, 2.0, 3.0);
+  a.lever_arm = kLeverGuess;
+  a.rms_m = 0.5;
+  AlignmentSample fix;
+  fix.G_R_I = rot_z(0.1);
+  fix.G_p_I = Eigen::Vector3d(10.0, 5.0, 0.2);
+  const Eigen::Vector3d predicted = a.E_R_G * (fix.G_p_I + fix.G_R_I * a.lever_arm) + a.E_p_G;
+  const Eigen::Vector3d misfit(0.6, -0.3, 0.2);
+  fix.E_p_r = predicted + misfit;
+  fix.covariance = Eigen::Matrix3d::Identity() * 0.25 * 0.25;
+
+  esikf::State x;
+  x.p = fix.G_p_I + Eigen::Vector3d(0.04, -0.02, 0.0);  // the state is a few ms later
+  x.v = Eigen::Vector3d(1.5, 0.2, 0.0);
+  // Dead-reckoning covariance: metres of position, strongly correlated with the velocity.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Matrix<double, idx::dim, idx::dim> A;
+  for (int i = 0; i < A.size(); ++i) A.data()[i] = 0.1 * n(rng);
+  esikf::Covariance P = A * A.transpose() + esikf::Covariance::Identity() * 1e-3;
+  P.block<3, 3>(idx::pos, idx::pos) += Eigen::Matrix3d::Identity() * 4.0;
+  P.block<3, 3>(idx::pos, idx::vel) += Eigen::Matrix3d::Identity() * 0.8;
+  P.block<3, 3>(idx::vel, idx::pos) += Eigen::Matrix3d::Identity() * 0.8;
+  const esikf::Covariance P_before = P;
+  const esikf::State before = x;
+
+  condition_on_fix(a, fix, x, P);
+
+  // Weight rms^2 / (rms^2 + sigma^2) = 0.25 / 0.3125 = 0.8 on every axis, in ENU.
+  const Eigen::Vector3d moved_enu = a.E_R_G * (x.p - before.p);
+  EXPECT_LT((moved_enu - 0.8 * misfit).norm(), 1e-9) << moved_enu.transpose();
+  EXPECT_LT((x.v - before.v).norm(), 1e-12);
+  EXPECT_LT((x.R - before.R).norm(), 1e-12);
+  EXPECT_LT((x.accel_bias - before.accel_bias).norm(), 1e-12);
+  // Posterior: 0.25 * 0.0625 / 0.3125 = 0.05 m^2 per axis, no cross terms.
+  EXPECT_LT((P.block<3, 3>(idx::pos, idx::pos) - Eigen::Matrix3d::Identity() * 0.05).norm(), 1e-9);
+  for (int j = 0; j < idx::dim; ++j) {
+    if (j >= idx::pos && j < idx::pos + 3) continue;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_EQ(P(idx::pos + i, j), 0.0);
+      EXPECT_EQ(P(j, idx::pos + i), 0.0);
+    }
+  }
+  // The rest of the covariance is untouched.
+  EXPECT_LT((P.block<3, 3>(idx::vel, idx::vel) - P_before.block<3, 3>(idx::vel, idx::vel)).norm(), 1e-12);
+  EXPECT_TRUE((P - P.transpose()).norm() < 1e-12);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<esikf::Covariance>(P).eigenvalues().minCoeff(), 0.0);
+}
+
+// A perfect alignment (no misfit) with a sharp fix leaves the position where it was.
+TEST(ConditionOnFix, NoMisfitNoMove) {
+  namespace idx = esikf::idx;
+  AlignmentResult a;
+  a.E_R_G = rot_z(-1.0);
+  a.rms_m = 0.05;
+  AlignmentSample fix;
+  fix.G_p_I = Eigen::Vector3d(3.0, 4.0, 0.0);
+  fix.E_p_r = a.E_R_G * fix.G_p_I + a.E_p_G;
+  fix.covariance = Eigen::Matrix3d::Identity() * 0.01;
+  esikf::State x;
+  x.p = fix.G_p_I;
+  esikf::Covariance P = esikf::Covariance::Identity();
+  condition_on_fix(a, fix, x, P);
+  EXPECT_LT((x.p - fix.G_p_I).norm(), 1e-12);
+  EXPECT_LT(P(idx::pos, idx::pos), 0.05 * 0.05);
 }
 
 }  // namespace
