@@ -33,12 +33,21 @@ void MapAccumulator::add(const std::vector<Eigen::Vector3f>& points,
   if (points_.size() > first) frame_starts_.emplace_back(first, gps_time);
 }
 
-std::vector<double> MapAccumulator::times() const {
-  std::vector<double> out(points_.size(), 0.0);
+std::vector<MapAccumulator::FrameSpan> MapAccumulator::frames() const {
+  std::vector<FrameSpan> out;
+  out.reserve(frame_starts_.size());
   for (size_t f = 0; f < frame_starts_.size(); ++f) {
     const size_t end = f + 1 < frame_starts_.size() ? frame_starts_[f + 1].first : points_.size();
-    std::fill(out.begin() + static_cast<std::ptrdiff_t>(frame_starts_[f].first),
-              out.begin() + static_cast<std::ptrdiff_t>(end), frame_starts_[f].second);
+    out.push_back({frame_starts_[f].first, end, frame_starts_[f].second});
+  }
+  return out;
+}
+
+std::vector<double> MapAccumulator::times() const {
+  std::vector<double> out(points_.size(), 0.0);
+  for (const FrameSpan& f : frames()) {
+    std::fill(out.begin() + static_cast<std::ptrdiff_t>(f.first),
+              out.begin() + static_cast<std::ptrdiff_t>(f.end), f.gps_time);
   }
   return out;
 }

@@ -23,6 +23,12 @@ class MapAccumulator {
   // per point stays at position + intensity).
   std::vector<double> times() const;
   bool full() const { return points_.size() >= max_points_; }
+  // The points of each frame: [first, end) of points(), and the frame's time.
+  struct FrameSpan {
+    size_t first = 0, end = 0;
+    double gps_time = 0.0;
+  };
+  std::vector<FrameSpan> frames() const;
 
  private:
   double voxel_m_;

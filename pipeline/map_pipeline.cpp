@@ -11,6 +11,7 @@
 #include "core/staged_folder.hpp"
 #include "eval/tum_io.hpp"
 #include "core/rtklib/navigation.hpp"
+#include "estimator/fusion/bootstrap_smoother.hpp"
 #include "ingest/rinex_source.hpp"
 #include "ingest/rosbag_source.hpp"
 #include "ingest/ubx_source.hpp"
@@ -23,6 +24,8 @@ namespace livgo::pipeline {
 void MapOutputOptions::bind(ConfigSection& s) {
   s.field("voxel_m", voxel_m, "map.ply keeps one point per voxel of this edge, 0: all");
   s.field("max_points", max_points, "cap on map.ply points");
+  s.field("smooth_bootstrap", smooth_bootstrap,
+          "before the georeference, follow the bootstrap's GNSS where the odometry was weak");
 }
 
 MapOptions load_map_options(const std::string& path, const std::vector<std::string>& overrides) {
@@ -178,6 +181,54 @@ nlohmann::json georef_json(const fusion::Georeference& g) {
   };
 }
 
+// ENU corrections of the poses produced before the georeference (the first `size()` poses),
+// from the bootstrap's GNSS-only positions and the growth of the filter's position variance.
+struct SpanCorrection {
+  std::vector<Eigen::Vector3d> by_pose;
+  double rms_m = 0.0, max_m = 0.0;
+  int fixes = 0;
+};
+
+SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
+                                         const eval::Trajectory& trajectory,
+                                         const std::vector<Eigen::Matrix3d>& position_covariances) {
+  const auto& a = g.alignment;
+  std::vector<fusion::SpanNode> nodes;
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < trajectory.poses.size(); ++k) {
+    if (g.conditioned_at < trajectory.poses[k].time) break;
+    const Eigen::Vector3d variance =
+        (a.E_R_G * position_covariances[k] * a.E_R_G.transpose()).diagonal();
+    fusion::SpanNode n;
+    n.t_s = trajectory.poses[k].time.seconds();
+    if (k > 0) n.drift_variance = variance - previous;
+    previous = variance;
+    nodes.push_back(n);
+  }
+  SpanCorrection out;
+  if (nodes.empty()) return out;
+  std::vector<fusion::SpanFix> fixes;
+  for (const auto& [t, s] : g.bootstrap_samples) {
+    fusion::SpanFix f;
+    f.t_s = t.seconds();
+    f.misfit = s.E_p_r - (a.E_R_G * (s.G_p_I + s.G_R_I * a.lever_arm) + a.E_p_G);
+    f.variance = s.covariance.diagonal();
+    fixes.push_back(f);
+  }
+  out.fixes = static_cast<int>(fixes.size());
+  // A fix belongs to a frame within half a 10 Hz frame; the end joins the conditioned state
+  // to within a centimetre.
+  out.by_pose = fusion::smooth_span_corrections(nodes, fixes, a.E_R_G * g.fix_correction_G,
+                                                1e-4, 0.05);
+  double sum = 0.0;
+  for (const auto& c : out.by_pose) {
+    sum += c.squaredNorm();
+    out.max_m = std::max(out.max_m, c.norm());
+  }
+  out.rms_m = std::sqrt(sum / static_cast<double>(out.by_pose.size()));
+  return out;
+}
+
 }  // namespace
 
 MapSummary run_map(const MapRequest& request, MapOptions options, Progress& progress,
@@ -250,6 +301,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   MapAccumulator map(options.output.voxel_m, static_cast<size_t>(std::max(0LL, options.output.max_points)));
   FrameTable frames(folder.file("frames.csv"));
   eval::Trajectory trajectory;
+  std::vector<Eigen::Matrix3d> position_covariances;  // per trajectory pose, G
   std::vector<double> frame_ms;
   size_t degenerate = 0, measured = 0;
   std::optional<Time> first_t, last_t;
@@ -287,6 +339,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
         summary.path_length_m += (pose.position - trajectory.poses.back().position).norm();
       }
       trajectory.poses.push_back(pose);
+      position_covariances.push_back(
+          r.covariance.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
     }
     fusion::GnssEpochReport g;
     while (estimator.pop_gnss_report(g)) {
@@ -401,16 +455,23 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     }
     if (!georeferenced) spdlog::warn("GNSS: {}", summary.gnss_status);
   }
+  nlohmann::json georef_out;
   if (georeferenced) {
     // The whole run in ENU, the part before the georeference included; GPS time.
     const fusion::Georeference& g = *fusion->georeference();
+    SpanCorrection bootstrap_span;
+    if (options.output.smooth_bootstrap) {
+      bootstrap_span = bootstrap_span_correction(g, trajectory, position_covariances);
+    }
     eval::Trajectory enu;
     enu.enu_origin = g.enu_origin;
     std::vector<GeoTrackPoint> track;
-    for (const auto& p : trajectory.poses) {
+    for (size_t k = 0; k < trajectory.poses.size(); ++k) {
+      const auto& p = trajectory.poses[k];
       eval::StampedPose e;
       e.time = p.time.add_seconds(g.time_offset_s);
       e.position = fusion->to_enu(p.position);
+      if (k < bootstrap_span.by_pose.size()) e.position += bootstrap_span.by_pose[k];
       e.orientation = Eigen::Quaterniond(fusion->to_enu_rotation(p.orientation.toRotationMatrix())).normalized();
       enu.poses.push_back(e);
       track.push_back({e.time.seconds(), e.position});
@@ -421,13 +482,28 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     write_geojson(folder.file("trajectory.geojson"), "livgo trajectory", frame, track);
     {
       std::ofstream out(folder.file("georef.json"));
-      out << georef_json(g).dump(2) << "\n";
+      georef_out = georef_json(g);
+      georef_out["bootstrap_span"] = {{"smoothed", options.output.smooth_bootstrap},
+                                      {"frames", bootstrap_span.by_pose.size()},
+                                      {"gnss_fixes", bootstrap_span.fixes},
+                                      {"correction_rms_m", bootstrap_span.rms_m},
+                                      {"correction_max_m", bootstrap_span.max_m}};
+      out << georef_out.dump(2) << "\n";
       if (!out) throw Error(folder.file("georef.json") + ": write failed");
     }
     std::vector<Eigen::Vector3f> enu_points;
     enu_points.reserve(map.points().size());
     for (const auto& q : map.points()) {
       enu_points.push_back(fusion->to_enu(q.cast<double>()).cast<float>());
+    }
+    // The span's frames move with their poses (frames and poses share their times).
+    size_t pose = 0;
+    for (const auto& f : map.frames()) {
+      while (pose < bootstrap_span.by_pose.size() && trajectory.poses[pose].time.seconds() < f.gps_time - 1e-6) ++pose;
+      if (pose >= bootstrap_span.by_pose.size()) break;
+      if (std::abs(trajectory.poses[pose].time.seconds() - f.gps_time) > 1e-6) continue;
+      const Eigen::Vector3f c = bootstrap_span.by_pose[pose].cast<float>();
+      for (size_t i = f.first; i < f.end; ++i) enu_points[i] += c;
     }
     // GPS time as in trajectory_enu.tum: the estimated LIVO-to-GNSS offset removed.
     std::vector<double> gps_times = map.times();
@@ -497,7 +573,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     js["alignment_refinements"] = fusion ? fusion->refinements() : 0;
     js["epoch_timing"] = timing_json(summarize(gnss_ms));
     js["update_timing"] = timing_json(summarize(gnss_update_ms));
-    if (georeferenced) js["georeference"] = georef_json(*fusion->georeference());
+    if (georeferenced) js["georeference"] = georef_out;
     stats["gnss"] = js;
   }
   if (!trajectory.poses.empty()) {

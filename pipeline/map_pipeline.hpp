@@ -33,6 +33,9 @@ namespace livgo::pipeline {
 struct MapOutputOptions {
   double voxel_m = 0.1;          // map.ply keeps one point per voxel of this edge (0: all points)
   long long max_points = 50000000;  // cap on map.ply points (memory bound on long logs)
+  // The span before the georeference follows the bootstrap's GNSS positions where the
+  // odometry's own uncertainty grew (fusion/bootstrap_smoother.hpp); false: E_T_G alone.
+  bool smooth_bootstrap = true;
   void bind(ConfigSection& s);
 };
 

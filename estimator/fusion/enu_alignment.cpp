@@ -242,8 +242,8 @@ AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
   return result;
 }
 
-void condition_on_fix(const AlignmentResult& a, const AlignmentSample& fix, esikf::State& x,
-                      esikf::Covariance& P) {
+Eigen::Vector3d condition_on_fix(const AlignmentResult& a, const AlignmentSample& fix,
+                                 esikf::State& x, esikf::Covariance& P) {
   namespace idx = esikf::idx;
   const Eigen::Vector3d predicted = a.E_R_G * (fix.G_p_I + fix.G_R_I * a.lever_arm) + a.E_p_G;
   const Eigen::Vector3d residual = fix.E_p_r - predicted;
@@ -255,11 +255,13 @@ void condition_on_fix(const AlignmentResult& a, const AlignmentSample& fix, esik
   H.block<3, 3>(0, idx::pos) = a.E_R_G;
   const Eigen::Matrix3d S = H * P * H.transpose() + fix.covariance;
   const Eigen::Matrix<double, idx::dim, 3> K = P * H.transpose() * S.inverse();
-  x = esikf::boxplus(x, K * residual);
+  const esikf::ErrorVector dx = K * residual;
+  x = esikf::boxplus(x, dx);
   // Joseph form: P stays symmetric positive definite whatever the gain's rounding.
   const esikf::Covariance IKH = esikf::Covariance::Identity() - K * H;
   P = IKH * P * IKH.transpose() + K * fix.covariance * K.transpose();
   P = 0.5 * (P + P.transpose());
+  return dx.segment<3>(idx::pos);
 }
 
 }  // namespace livgo::fusion

@@ -77,7 +77,8 @@ AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
 // replaced by that. Then the position is updated with `fix`, the newest GNSS-only position:
 // the least-squares fit is worst at the ends of its window, where the state is. The misfit of
 // `fix` is an offset that also holds for x a few tens of milliseconds away.
-void condition_on_fix(const AlignmentResult& alignment, const AlignmentSample& fix,
-                      esikf::State& x, esikf::Covariance& P);
+// Returns the position correction the state got, in G.
+Eigen::Vector3d condition_on_fix(const AlignmentResult& alignment, const AlignmentSample& fix,
+                                 esikf::State& x, esikf::Covariance& P);
 
 }  // namespace livgo::fusion

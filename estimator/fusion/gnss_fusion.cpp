@@ -253,9 +253,12 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     return false;
   }
   std::vector<AlignmentSample> samples;
+  std::vector<Time> sample_times;
   for (const auto& b : bootstrap_) {
-    const auto s = livo_at(b.t_gnss.add_seconds(-offset.offset_s));
+    const Time t_livo = b.t_gnss.add_seconds(-offset.offset_s);
+    const auto s = livo_at(t_livo);
     if (!s) continue;
+    sample_times.push_back(t_livo);
     AlignmentSample a;
     a.G_R_I = s->R;
     a.G_p_I = s->p;
@@ -276,6 +279,7 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   g.alignment = alignment;
   g.initialized_at = now_gnss.add_seconds(-offset.offset_s);
   g.newest_fix = samples.back();
+  for (size_t i = 0; i < samples.size(); ++i) g.bootstrap_samples.emplace_back(sample_times[i], samples[i]);
   georeference_ = g;
   G_to_ecef_ = gnss::local_to_ecef(alignment.E_R_G, alignment.E_p_G, *enu_);
   bootstrap_status_.clear();
@@ -289,8 +293,10 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   return true;
 }
 
-void GnssFusion::anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P) const {
-  condition_on_fix(georeference_->alignment, georeference_->newest_fix, x, P);
+void GnssFusion::anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P) {
+  georeference_->fix_correction_G =
+      condition_on_fix(georeference_->alignment, georeference_->newest_fix, x, P);
+  georeference_->conditioned_at = x.t;
 }
 
 Time GnssFusion::livo_time(const GnssEpoch& epoch) const {

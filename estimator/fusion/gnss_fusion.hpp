@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/config.hpp"
@@ -109,6 +110,13 @@ struct Georeference {
   AlignmentResult alignment;  // E_R_G, E_p_G, lever arm and their covariance
   Time initialized_at;        // LIVO time
   AlignmentSample newest_fix;  // the bootstrap's newest GNSS-only position and its LIVO pose
+  // The bootstrap's samples (GNSS-only positions with the LIVO poses), by LIVO time, for the
+  // outputs' smoothing of the span before the georeference (bootstrap_smoother.hpp).
+  std::vector<std::pair<Time, AlignmentSample>> bootstrap_samples;
+  // What condition_on_fix did to the state (G, m) and the state's time then: frames up to
+  // this time were produced before the georeference.
+  Eigen::Vector3d fix_correction_G = Eigen::Vector3d::Zero();
+  Time conditioned_at;
 };
 
 enum class FusionMode : std::uint8_t { none, A, B };
@@ -170,7 +178,7 @@ class GnssFusion {
 
   // Right after the georeference: the state conditioned on the bootstrap's newest GNSS-only
   // position (see condition_on_fix).
-  void anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P) const;
+  void anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P);
 
   // The LIVO time of a GNSS epoch (after the georeference).
   Time livo_time(const GnssEpoch& epoch) const;

@@ -1,0 +1,98 @@
+// The span-before-the-georeference smoother: where the odometry's variance does not grow the
+// correction is one constant (the end's), where it grows the correction follows the GNSS.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "estimator/fusion/bootstrap_smoother.hpp"
+
+namespace livgo::fusion {
+namespace {
+
+// 10 Hz nodes over `seconds`; the variance grows by `growth(t)` m^2 per node.
+template <typename Growth>
+std::vector<SpanNode> nodes_over(double seconds, Growth growth) {
+  std::vector<SpanNode> nodes;
+  for (int k = 0; k * 0.1 <= seconds + 1e-9; ++k) {
+    SpanNode n;
+    n.t_s = 100.0 + 0.1 * k;
+    n.drift_variance = Eigen::Vector3d::Constant(growth(0.1 * k));
+    nodes.push_back(n);
+  }
+  return nodes;
+}
+
+// One GNSS fix per node whose misfit is `truth(t)` plus noise of `sigma`.
+template <typename Truth>
+std::vector<SpanFix> fixes_on(const std::vector<SpanNode>& nodes, Truth truth, double sigma,
+                              unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, sigma);
+  std::vector<SpanFix> fixes;
+  for (const auto& node : nodes) {
+    SpanFix f;
+    f.t_s = node.t_s + 0.01;  // GNSS epochs are not on the frame times
+    f.misfit = truth(node.t_s - 100.0) + Eigen::Vector3d(n(rng), n(rng), n(rng));
+    f.variance = Eigen::Vector3d::Constant(sigma * sigma);
+    fixes.push_back(f);
+  }
+  return fixes;
+}
+
+const Eigen::Vector3d kEnd(0.2, -0.1, 0.05);
+
+TEST(BootstrapSmoother, NoGrowthMeansOneConstantCorrection) {
+  const auto nodes = nodes_over(10.0, [](double) { return 0.0; });
+  const auto fixes = fixes_on(
+      nodes, [](double t) { return Eigen::Vector3d(0.1 * t, 0.0, 0.0); }, 0.3, 1);
+  const auto c = smooth_span_corrections(nodes, fixes, kEnd, 1e-8, 0.05);
+  ASSERT_EQ(c.size(), nodes.size());
+  for (const auto& v : c) EXPECT_LT((v - kEnd).norm(), 1e-3) << v.transpose();
+}
+
+TEST(BootstrapSmoother, DeadReckoningFollowsTheGnss) {
+  // Variance growing by 0.001 m^2 per frame (0.3 m over 10 s); the truth drifts by a metre.
+  const auto nodes = nodes_over(10.0, [](double) { return 0.001; });
+  auto truth = [](double t) { return Eigen::Vector3d(0.01 * t * t, -0.05 * t, 0.0); };
+  const auto fixes = fixes_on(nodes, truth, 0.1, 2);
+  const Eigen::Vector3d end = truth(10.0);
+  const auto c = smooth_span_corrections(nodes, fixes, end, 1e-4, 0.05);
+  double sum = 0.0;
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    sum += (c[k] - truth(nodes[k].t_s - 100.0)).squaredNorm();
+  }
+  // Averaging the 0.1 m noise over the neighbouring fixes: well under the noise.
+  EXPECT_LT(std::sqrt(sum / static_cast<double>(nodes.size())), 0.06);
+  EXPECT_LT((c.back() - end).norm(), 0.02);
+}
+
+TEST(BootstrapSmoother, OnlyTheWeakPartMoves) {
+  // Dead reckoning for 5 s, then the LiDAR holds: the second half keeps the end's correction.
+  const auto nodes = nodes_over(10.0, [](double t) { return t < 5.0 ? 0.01 : 0.0; });
+  auto truth = [](double t) { return Eigen::Vector3d(t < 5.0 ? 0.5 - 0.1 * t : 0.0, 0.0, 0.0); };
+  const auto fixes = fixes_on(nodes, truth, 0.1, 3);
+  const auto c = smooth_span_corrections(nodes, fixes, Eigen::Vector3d::Zero(), 1e-6, 0.05);
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    const double t = nodes[k].t_s - 100.0;
+    if (t > 5.05) {
+      EXPECT_LT(c[k].norm(), 1e-3) << t;
+    } else if (t < 2.0) {
+      EXPECT_NEAR(c[k].x(), 0.5 - 0.1 * t, 0.12) << t;
+    }
+  }
+}
+
+TEST(BootstrapSmoother, FixesAwayFromEveryFrameAreIgnored) {
+  const auto nodes = nodes_over(2.0, [](double) { return 1.0; });
+  SpanFix far;
+  far.t_s = 50.0;  // long before the span
+  far.misfit = Eigen::Vector3d(10, 10, 10);
+  far.variance = Eigen::Vector3d::Constant(1e-4);
+  const auto c = smooth_span_corrections(nodes, {far}, kEnd, 1e-8, 0.05);
+  for (const auto& v : c) EXPECT_LT((v - kEnd).norm(), 1e-4);
+  EXPECT_TRUE(smooth_span_corrections({}, {far}, kEnd, 1e-8, 0.05).empty());
+}
+
+}  // namespace
+}  // namespace livgo::fusion
