@@ -130,6 +130,13 @@ TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
   std::cout << "campus 20 s: GNSS time offset " << offset << " s (truth "
             << truth.gnss_time_offset_s << ")\n";
   EXPECT_NEAR(offset, truth.gnss_time_offset_s, 0.01);
+  // The span before the georeference: its frames and the bootstrap's fixes went into the
+  // smoothing, and a walk the LiDAR holds is moved by little (the conditioning's correction).
+  const auto& span = georef["bootstrap_span"];
+  EXPECT_TRUE(span["smoothed"].get<bool>());
+  EXPECT_GT(span["frames"].get<int>(), 20);
+  EXPECT_GT(span["gnss_fixes"].get<int>(), 20);
+  EXPECT_LT(span["correction_max_m"].get<double>(), 0.5);
 
   // Absolute error in ENU, no alignment: the bootstrap's GNSS error, about a metre.
   const eval::Trajectory enu = eval::read_tum((out / "trajectory_enu.tum").string());
