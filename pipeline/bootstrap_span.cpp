@@ -1,0 +1,50 @@
+#include "pipeline/bootstrap_span.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "estimator/fusion/bootstrap_smoother.hpp"
+
+namespace livgo::pipeline {
+
+SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
+                                         const eval::Trajectory& trajectory,
+                                         const std::vector<Eigen::Matrix3d>& position_covariances) {
+  const auto& a = g.alignment;
+  std::vector<fusion::SpanNode> nodes;
+  Eigen::Vector3d previous = Eigen::Vector3d::Zero();
+  for (size_t k = 0; k < trajectory.poses.size(); ++k) {
+    if (g.conditioned_at < trajectory.poses[k].time) break;
+    const Eigen::Vector3d variance =
+        (a.E_R_G * position_covariances[k] * a.E_R_G.transpose()).diagonal();
+    fusion::SpanNode n;
+    n.t_s = trajectory.poses[k].time.seconds();
+    if (k > 0) n.drift_variance = variance - previous;
+    previous = variance;
+    nodes.push_back(n);
+  }
+  SpanCorrection out;
+  if (nodes.empty()) return out;
+  std::vector<fusion::SpanFix> fixes;
+  for (const auto& [t, s] : g.bootstrap_samples) {
+    fusion::SpanFix f;
+    f.t_s = t.seconds();
+    f.misfit = s.E_p_r - (a.E_R_G * (s.G_p_I + s.G_R_I * a.lever_arm) + a.E_p_G);
+    f.variance = s.covariance.diagonal();
+    fixes.push_back(f);
+  }
+  out.fixes = static_cast<int>(fixes.size());
+  // A fix belongs to a frame within half a 10 Hz frame; the end joins the conditioned state
+  // to within a centimetre.
+  out.by_pose = fusion::smooth_span_corrections(nodes, fixes, a.E_R_G * g.fix_correction_G,
+                                                1e-4, 0.05);
+  double sum = 0.0;
+  for (const auto& c : out.by_pose) {
+    sum += c.squaredNorm();
+    out.max_m = std::max(out.max_m, c.norm());
+  }
+  out.rms_m = std::sqrt(sum / static_cast<double>(out.by_pose.size()));
+  return out;
+}
+
+}  // namespace livgo::pipeline

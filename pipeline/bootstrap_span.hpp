@@ -1,0 +1,24 @@
+#pragma once
+// The outputs' correction of the span before the georeference (fusion/bootstrap_smoother.hpp):
+// what the trajectory's poses and the filter's position covariances of that span, with the
+// georeference's bootstrap samples, give per pose.
+#include <Eigen/Core>
+#include <vector>
+
+#include "eval/tum_io.hpp"
+#include "estimator/fusion/gnss_fusion.hpp"
+
+namespace livgo::pipeline {
+
+struct SpanCorrection {
+  std::vector<Eigen::Vector3d> by_pose;  // ENU, for the first by_pose.size() poses
+  double rms_m = 0.0, max_m = 0.0;
+  int fixes = 0;
+};
+
+// `trajectory` in LIVO time (G); `position_covariances` the filter's, per pose, in G.
+SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
+                                         const eval::Trajectory& trajectory,
+                                         const std::vector<Eigen::Matrix3d>& position_covariances);
+
+}  // namespace livgo::pipeline
