@@ -254,6 +254,9 @@ Eigen::Vector3d condition_on_fix(const AlignmentResult& a, const AlignmentSample
   Eigen::Matrix<double, 3, idx::dim> H = Eigen::Matrix<double, 3, idx::dim>::Zero();
   H.block<3, 3>(0, idx::pos) = a.E_R_G;
   const Eigen::Matrix3d S = H * P * H.transpose() + fix.covariance;
+  // A fix the alignment cannot explain (an NLOS-dragged filter position) is no information:
+  // chi-square, 3 dof, 0.999.
+  if (!(residual.dot(S.ldlt().solve(residual)) < 16.27)) return Eigen::Vector3d::Zero();
   const Eigen::Matrix<double, idx::dim, 3> K = P * H.transpose() * S.inverse();
   const esikf::ErrorVector dx = K * residual;
   x = esikf::boxplus(x, dx);

@@ -76,7 +76,8 @@ AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
 // correlated with its velocity or attitude errors: the position's rows and columns of P are
 // replaced by that. Then the position is updated with `fix`, the newest GNSS-only position:
 // the least-squares fit is worst at the ends of its window, where the state is. The misfit of
-// `fix` is an offset that also holds for x a few tens of milliseconds away.
+// `fix` is an offset that also holds for x a few tens of milliseconds away. A fix beyond the
+// 0.999 chi-square bound of its innovation is not used (the covariance is still replaced).
 // Returns the position correction the state got, in G.
 Eigen::Vector3d condition_on_fix(const AlignmentResult& alignment, const AlignmentSample& fix,
                                  esikf::State& x, esikf::Covariance& P);

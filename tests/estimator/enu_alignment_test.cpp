@@ -272,6 +272,23 @@ TEST(ConditionOnFix, MovesThePositionByTheKalmanWeightAndDecorrelatesIt) {
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<esikf::Covariance>(P).eigenvalues().minCoeff(), 0.0);
 }
 
+// A fix metres beyond what the alignment's misfit and its own covariance allow is not used.
+TEST(ConditionOnFix, ImplausibleFixIsNotUsed) {
+  namespace idx = esikf::idx;
+  AlignmentResult a;
+  a.rms_m = 0.2;
+  AlignmentSample fix;
+  fix.E_p_r = Eigen::Vector3d(8.0, 0.0, 0.0);  // 8 m against sigma 0.3 m
+  fix.covariance = Eigen::Matrix3d::Identity() * 0.05;
+  esikf::State x;
+  esikf::Covariance P = esikf::Covariance::Identity();
+  const Eigen::Vector3d moved = condition_on_fix(a, fix, x, P);
+  EXPECT_EQ(moved.norm(), 0.0);
+  EXPECT_EQ(x.p.norm(), 0.0);
+  EXPECT_NEAR(P(idx::pos, idx::pos), 0.04, 1e-12);  // the misfit's variance all the same
+  EXPECT_EQ(P(idx::pos, idx::vel), 0.0);
+}
+
 // A perfect alignment (no misfit) with a sharp fix leaves the position where it was.
 TEST(ConditionOnFix, NoMisfitNoMove) {
   namespace idx = esikf::idx;
