@@ -29,7 +29,7 @@ SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
   for (const auto& [t, s] : g.bootstrap_samples) {
     fusion::SpanFix f;
     f.t_s = t.seconds();
-    f.misfit = s.E_p_r - (a.E_R_G * (s.G_p_I + s.G_R_I * a.lever_arm) + a.E_p_G);
+    f.misfit = fusion::alignment_misfit(a, s);
     f.variance = s.covariance.diagonal();
     fixes.push_back(f);
   }

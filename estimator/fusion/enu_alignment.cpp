@@ -242,11 +242,14 @@ AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
   return result;
 }
 
+Eigen::Vector3d alignment_misfit(const AlignmentResult& a, const AlignmentSample& s) {
+  return s.E_p_r - (a.E_R_G * (s.G_p_I + s.G_R_I * a.lever_arm) + a.E_p_G);
+}
+
 Eigen::Vector3d condition_on_fix(const AlignmentResult& a, const AlignmentSample& fix,
                                  esikf::State& x, esikf::Covariance& P) {
   namespace idx = esikf::idx;
-  const Eigen::Vector3d predicted = a.E_R_G * (fix.G_p_I + fix.G_R_I * a.lever_arm) + a.E_p_G;
-  const Eigen::Vector3d residual = fix.E_p_r - predicted;
+  const Eigen::Vector3d residual = alignment_misfit(a, fix);
   P.middleRows<3>(idx::pos).setZero();
   P.middleCols<3>(idx::pos).setZero();
   P.block<3, 3>(idx::pos, idx::pos) = Eigen::Matrix3d::Identity() * a.rms_m * a.rms_m;
@@ -256,8 +259,10 @@ Eigen::Vector3d condition_on_fix(const AlignmentResult& a, const AlignmentSample
   const Eigen::Matrix3d S = H * P * H.transpose() + fix.covariance;
   // A fix the alignment cannot explain (an NLOS-dragged filter position) is no information:
   // chi-square, 3 dof, 0.999.
-  if (!(residual.dot(S.ldlt().solve(residual)) < 16.27)) return Eigen::Vector3d::Zero();
-  const Eigen::Matrix<double, idx::dim, 3> K = P * H.transpose() * S.inverse();
+  const Eigen::LDLT<Eigen::Matrix3d> S_ldlt(S);
+  if (!(residual.dot(S_ldlt.solve(residual)) < 16.27)) return Eigen::Vector3d::Zero();
+  // K = P H^T S^-1, S symmetric.
+  const Eigen::Matrix<double, idx::dim, 3> K = S_ldlt.solve(H * P).transpose();
   const esikf::ErrorVector dx = K * residual;
   x = esikf::boxplus(x, dx);
   // Joseph form: P stays symmetric positive definite whatever the gain's rounding.

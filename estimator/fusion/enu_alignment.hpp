@@ -65,6 +65,10 @@ Eigen::Vector3d alignment_residual(const AlignmentSample& s, const Eigen::Matrix
                                    const Eigen::Vector3d& lever_arm,
                                    Eigen::Matrix<double, 3, 7>* jacobian = nullptr);
 
+// E_p_r minus the antenna position `a` predicts for the sample's pose (the fit's residual at its
+// solution, for the samples it was solved from).
+Eigen::Vector3d alignment_misfit(const AlignmentResult& a, const AlignmentSample& s);
+
 AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
                              const Eigen::Vector3d& gravity_G,
                              const Eigen::Vector3d& lever_arm_guess,

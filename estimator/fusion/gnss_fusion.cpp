@@ -278,7 +278,6 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   g.time_calibration = offset;
   g.alignment = alignment;
   g.initialized_at = now_gnss.add_seconds(-offset.offset_s);
-  g.newest_fix = samples.back();
   for (size_t i = 0; i < samples.size(); ++i) g.bootstrap_samples.emplace_back(sample_times[i], samples[i]);
   georeference_ = g;
   G_to_ecef_ = gnss::local_to_ecef(alignment.E_R_G, alignment.E_p_G, *enu_);
@@ -295,7 +294,8 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
 
 void GnssFusion::anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P) {
   georeference_->fix_correction_G =
-      condition_on_fix(georeference_->alignment, georeference_->newest_fix, x, P);
+      condition_on_fix(georeference_->alignment, georeference_->bootstrap_samples.back().second,
+                       x, P);
   georeference_->conditioned_at = x.t;
 }
 

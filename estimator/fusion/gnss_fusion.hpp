@@ -109,9 +109,9 @@ struct Georeference {
   TimeOffsetEstimate time_calibration;
   AlignmentResult alignment;  // E_R_G, E_p_G, lever arm and their covariance
   Time initialized_at;        // LIVO time
-  AlignmentSample newest_fix;  // the bootstrap's newest GNSS-only position and its LIVO pose
-  // The bootstrap's samples (GNSS-only positions with the LIVO poses), by LIVO time, for the
-  // outputs' smoothing of the span before the georeference (bootstrap_smoother.hpp).
+  // The bootstrap's samples (GNSS-only positions with the LIVO poses), by LIVO time: the newest
+  // is the fix the state is conditioned on, all of them the outputs' smoothing of the span
+  // before the georeference (bootstrap_smoother.hpp).
   std::vector<std::pair<Time, AlignmentSample>> bootstrap_samples;
   // What condition_on_fix did to the state (G, m) and the state's time then: frames up to
   // this time were produced before the georeference.
