@@ -18,8 +18,8 @@ struct Pose {
   Eigen::Isometry3d isometry() const;
 };
 
-// The FAST-LIVGO state x = [R p v bg ba g gamma c*dt_r(4) c*dt_dot]; error-state dimension 23
-// (gravity lives on S2 and has 2 degrees of freedom).
+// The FAST-LIVGO state x = [R p v bg ba g gamma c*dt_r(4) c*dt_dot], plus livgo's map offset m;
+// error-state dimension 26 (gravity lives on S2 and has 2 degrees of freedom).
 struct NavState {
   Time t;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // G_R_I
@@ -33,8 +33,12 @@ struct NavState {
   Eigen::Matrix<double, kNumClockSystems, 1> clock_bias_m =
       Eigen::Matrix<double, kNumClockSystems, 1>::Zero();
   double clock_drift_mps = 0.0;  // receiver clock drift times c, m/s
+  // Where the LiDAR map's frame M sits in G: x_G = x_M + map_offset, m. The map is built by the
+  // state itself, so the LiDAR observes p - map_offset, not p; the GNSS observes p. Zero and
+  // fixed until the GNSS georeference (see ProcessNoise::map_offset_walk_*).
+  Eigen::Vector3d map_offset = Eigen::Vector3d::Zero();
 
-  static constexpr int kErrorDim = 23;
+  static constexpr int kErrorDim = 26;
 
   Pose pose() const { return Pose{t, R, p}; }
 };

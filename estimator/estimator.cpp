@@ -125,6 +125,12 @@ void Estimator::feed_gnss(const GnssEpoch& epoch) {
         << g.alignment.rms_m << " m over " << g.alignment.samples << " epochs";
       events_.push_back(o.str());
       gnss_->anchor_to_newest_fix(state_, covariance_);
+      if (gnss_->estimates_map_offset()) {
+        // From now on the map may drift from G (see GnssFusionOptions::map_offset_walk_*).
+        noise_.map_offset_walk_horizontal = gnss_->options().map_offset_walk_horizontal_m;
+        noise_.map_offset_walk_vertical = gnss_->options().map_offset_walk_vertical_m;
+        map_offset_estimated_ = true;
+      }
     }
     return;
   }
@@ -425,7 +431,8 @@ void Estimator::process_scan(const LidarScan& scan) {
   } else {
     const esikf::State prior = state_;
     const esikf::Covariance prior_cov = covariance_;
-    lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, options_.lidar_update);
+    lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, options_.lidar_update,
+                                   map_offset_estimated_);
     const esikf::UpdateResult u = esikf::iterated_update(state_, covariance_, model, options_.update);
     r.points_matched = model.matched();
     r.iterations = u.iterations;
@@ -457,18 +464,19 @@ void Estimator::process_scan(const LidarScan& scan) {
     std::vector<lidar::MapPoint> world;
     world.reserve(body.size());
     const Eigen::Matrix3d rot_cov = covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot);
-    const Eigen::Matrix3d pos_cov = covariance_.block<3, 3>(esikf::idx::pos, esikf::idx::pos);
+    const Eigen::Matrix3d pos_cov = esikf::map_relative_position_covariance(covariance_);
+    const Eigen::Vector3d map_p = state_.p - state_.map_offset;  // the pose in the map's frame
     for (size_t i = 0; i < body.size(); ++i) {
       const Eigen::Matrix3d Rp_hat = state_.R * hat(body[i]);
       world.push_back(lidar::MapPoint{
-          state_.R * body[i] + state_.p,
+          state_.R * body[i] + map_p,
           state_.R * body_cov[i] * state_.R.transpose() + Rp_hat * rot_cov * Rp_hat.transpose() +
               pos_cov});
     }
     map_->insert(world);
     map_started_ = true;
     if (diff_seconds(r.t, last_sliding_) > options_.limits.sliding_map_every_s) {
-      map_->remove_far_from(state_.p);
+      map_->remove_far_from(map_p);
       last_sliding_ = r.t;
     }
   }

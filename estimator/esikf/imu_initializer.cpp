@@ -105,6 +105,8 @@ ImuInitResult ImuInitializer::initialise(size_t count) const {
   P.block<kNumClockSystems, kNumClockSystems>(idx::clock, idx::clock).diagonal().setConstant(
       std::pow(options_.clock_bias_sigma_m, 2));
   P(idx::drift, idx::drift) = std::pow(options_.clock_drift_sigma_mps, 2);
+  // The map is built from this pose on: its offset from G is known as well as the position.
+  P.block<3, 3>(idx::map_offset, idx::map_offset) = Eigen::Matrix3d::Identity() * 1e-6;
 
   std::ostringstream s;
   s.precision(4);

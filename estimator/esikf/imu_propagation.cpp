@@ -91,6 +91,11 @@ ImuTransition imu_transition(const State& x, const Eigen::Vector3d& gyro,
       Eigen::Matrix<double, kNumClockSystems, kNumClockSystems>::Identity() *
       (noise.clock_bias_walk * noise.clock_bias_walk * dt);
   Q(idx::drift, idx::drift) = noise.clock_drift_walk * noise.clock_drift_walk * dt;
+  const double qm_h = noise.map_offset_walk_horizontal * noise.map_offset_walk_horizontal * dt;
+  Q(idx::map_offset, idx::map_offset) = qm_h;
+  Q(idx::map_offset + 1, idx::map_offset + 1) = qm_h;
+  Q(idx::map_offset + 2, idx::map_offset + 2) =
+      noise.map_offset_walk_vertical * noise.map_offset_walk_vertical * dt;
   return t;
 }
 

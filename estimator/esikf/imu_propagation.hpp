@@ -17,6 +17,10 @@ struct ProcessNoise {
   double exposure_walk = 1e-3;      // 1/sqrt(s)
   double clock_bias_walk = 0.1;     // m/sqrt(s), on top of the drift model
   double clock_drift_walk = 0.1;    // m/s/sqrt(s)
+  // How fast the LiDAR map's frame drifts from G (NavState::map_offset), m/sqrt(s). Zero keeps
+  // the offset fixed (LIO only, and before the georeference): the map then is G.
+  double map_offset_walk_horizontal = 0.0;
+  double map_offset_walk_vertical = 0.0;
 };
 
 // YAML section `propagation`.

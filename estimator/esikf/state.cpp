@@ -67,6 +67,7 @@ State boxplus(const State& x, const ErrorVector& d) {
   y.inverse_exposure += d[idx::exposure];
   y.clock_bias_m += d.segment<kNumClockSystems>(idx::clock);
   y.clock_drift_mps += d[idx::drift];
+  y.map_offset += d.segment<3>(idx::map_offset);
   return y;
 }
 
@@ -81,6 +82,7 @@ ErrorVector boxminus(const State& a, const State& b) {
   d[idx::exposure] = a.inverse_exposure - b.inverse_exposure;
   d.segment<kNumClockSystems>(idx::clock) = a.clock_bias_m - b.clock_bias_m;
   d[idx::drift] = a.clock_drift_mps - b.clock_drift_mps;
+  d.segment<3>(idx::map_offset) = a.map_offset - b.map_offset;
   return d;
 }
 
@@ -95,11 +97,18 @@ Covariance boxminus_jacobian(const State& x, const State& x0) {
   return J;
 }
 
+Eigen::Matrix3d map_relative_position_covariance(const Covariance& P) {
+  const Eigen::Matrix3d cross = P.block<3, 3>(idx::pos, idx::map_offset);
+  return P.block<3, 3>(idx::pos, idx::pos) - cross - cross.transpose() +
+         P.block<3, 3>(idx::map_offset, idx::map_offset);
+}
+
 bool is_valid(const State& x) {
   const bool finite = x.R.allFinite() && x.p.allFinite() && x.v.allFinite() &&
                       x.gyro_bias.allFinite() && x.accel_bias.allFinite() &&
                       x.gravity.allFinite() && std::isfinite(x.inverse_exposure) &&
-                      x.clock_bias_m.allFinite() && std::isfinite(x.clock_drift_mps);
+                      x.clock_bias_m.allFinite() && std::isfinite(x.clock_drift_mps) &&
+                      x.map_offset.allFinite();
   if (!finite) return false;
   return (x.R.transpose() * x.R - Eigen::Matrix3d::Identity()).norm() < 1e-6 &&
          std::abs(x.R.determinant() - 1.0) < 1e-6;

@@ -2,10 +2,11 @@
 // The ESIKF's manifold: the navigation state of core/state.hpp with its 23-dimensional error
 // state, boxplus/boxminus and the Jacobian of boxminus the iterated update needs.
 //
-// Error-state layout (indices into a 23-vector), as in the paper:
+// Error-state layout (indices into a 26-vector), as in the paper and then the map offset:
 //   [0,3) rotation (right perturbation: R (+) d = R Exp(d))   [3,6) position   [6,9) velocity
 //   [9,12) gyro bias   [12,15) accel bias   [15,17) gravity on S2   [17] inverse exposure
 //   [18,22) receiver clock bias per ClockSystem, m   [22] receiver clock drift, m/s
+//   [23,26) map offset (NavState::map_offset), m
 #include <Eigen/Core>
 
 #include "core/state.hpp"
@@ -22,9 +23,11 @@ constexpr int gravity = 15;  // 2 columns
 constexpr int exposure = 17;
 constexpr int clock = 18;  // kNumClockSystems columns
 constexpr int drift = 22;
-constexpr int dim = 23;
+constexpr int map_offset = 23;
+constexpr int dim = 26;
 }  // namespace idx
 static_assert(idx::clock + kNumClockSystems == idx::drift, "clock block layout");
+static_assert(idx::drift + 1 == idx::map_offset && idx::map_offset + 3 == idx::dim, "layout");
 static_assert(idx::dim == NavState::kErrorDim, "error-state dimension");
 
 using State = NavState;
@@ -47,6 +50,9 @@ ErrorVector boxminus(const State& a, const State& b);
 // Log(R0^T R)) and the gravity block. The iterated update moves the prior covariance to the
 // current iterate with it.
 Covariance boxminus_jacobian(const State& x, const State& x0);
+
+// Covariance of p - map_offset: the position as the LiDAR map sees it.
+Eigen::Matrix3d map_relative_position_covariance(const Covariance& P);
 
 // True when every field is finite and R is a rotation (within 1e-6).
 bool is_valid(const State& x);

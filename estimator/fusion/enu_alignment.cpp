@@ -247,12 +247,20 @@ Eigen::Vector3d alignment_misfit(const AlignmentResult& a, const AlignmentSample
 }
 
 Eigen::Vector3d condition_on_fix(const AlignmentResult& a, const AlignmentSample& fix,
-                                 esikf::State& x, esikf::Covariance& P) {
+                                 esikf::State& x, esikf::Covariance& P, bool with_map_offset) {
   namespace idx = esikf::idx;
   const Eigen::Vector3d residual = alignment_misfit(a, fix);
+  const Eigen::Matrix3d misfit = Eigen::Matrix3d::Identity() * a.rms_m * a.rms_m;
   P.middleRows<3>(idx::pos).setZero();
   P.middleCols<3>(idx::pos).setZero();
-  P.block<3, 3>(idx::pos, idx::pos) = Eigen::Matrix3d::Identity() * a.rms_m * a.rms_m;
+  P.block<3, 3>(idx::pos, idx::pos) = misfit;
+  if (with_map_offset) {
+    P.middleRows<3>(idx::map_offset).setZero();
+    P.middleCols<3>(idx::map_offset).setZero();
+    P.block<3, 3>(idx::map_offset, idx::map_offset) = misfit;
+    P.block<3, 3>(idx::pos, idx::map_offset) = misfit;
+    P.block<3, 3>(idx::map_offset, idx::pos) = misfit;
+  }
   // d(E_R_G p + E_p_G)/d(dp): the state's position error is additive in G.
   Eigen::Matrix<double, 3, idx::dim> H = Eigen::Matrix<double, 3, idx::dim>::Zero();
   H.block<3, 3>(0, idx::pos) = a.E_R_G;

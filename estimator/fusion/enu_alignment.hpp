@@ -82,8 +82,12 @@ AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
 // the least-squares fit is worst at the ends of its window, where the state is. The misfit of
 // `fix` is an offset that also holds for x a few tens of milliseconds away. A fix beyond the
 // 0.999 chi-square bound of its innovation is not used (the covariance is still replaced).
+// with_map_offset: that misfit is the LiDAR map's too (the map was built by the state), so the
+// map offset gets the same covariance, fully correlated with the position's: the fix moves
+// state and map together and leaves p - m, what the LiDAR sees, alone.
 // Returns the position correction the state got, in G.
 Eigen::Vector3d condition_on_fix(const AlignmentResult& alignment, const AlignmentSample& fix,
-                                 esikf::State& x, esikf::Covariance& P);
+                                 esikf::State& x, esikf::Covariance& P,
+                                 bool with_map_offset = false);
 
 }  // namespace livgo::fusion

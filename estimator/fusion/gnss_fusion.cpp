@@ -98,6 +98,11 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("time_refine_ratio", time_refine_ratio,
           "a refined offset is taken when its speed misfit is below this times the current's");
   s.field("refine_sample_s", refine_sample_s, "one refinement sample per this many seconds");
+  s.field("map_offset_walk_horizontal_m", map_offset_walk_horizontal_m,
+          "after the georeference the LiDAR map's offset from G random-walks this fast, "
+          "m/sqrt(s); 0 with the vertical: the map is absolute (the paper)");
+  s.field("map_offset_walk_vertical_m", map_offset_walk_vertical_m,
+          "the same for the map's height, m/sqrt(s)");
   s.section("spp", spp);
   s.section("bootstrap_filter", bootstrap_filter);
   s.section("time_calibration", time_calibration);
@@ -295,7 +300,7 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
 void GnssFusion::anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P) {
   georeference_->fix_correction_G =
       condition_on_fix(georeference_->alignment, georeference_->bootstrap_samples.back().second,
-                       x, P);
+                       x, P, estimates_map_offset());
   georeference_->conditioned_at = x.t;
 }
 

@@ -95,6 +95,14 @@ struct GnssFusionOptions {
   double time_window_s = 60.0;
   double time_refine_ratio = 0.8;
 
+  // The LiDAR map is built by the state itself, so its points hold the pose to the map, not to
+  // ENU: the pseudoranges, a few rows against thousands, could not pull the state back to
+  // where the GNSS puts it, and the fused position kept the alignment's error and the map's
+  // drift. With a map offset state (NavState::map_offset) the LiDAR observes p - m, the GNSS
+  // p, and m random-walks at these rates, m/sqrt(s): how fast the map may drift from ENU.
+  double map_offset_walk_horizontal_m = 0.0;
+  double map_offset_walk_vertical_m = 0.0;
+
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
   gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
   TimeCalibrationOptions time_calibration;
@@ -179,6 +187,11 @@ class GnssFusion {
   // Right after the georeference: the state conditioned on the bootstrap's newest GNSS-only
   // position (see condition_on_fix).
   void anchor_to_newest_fix(esikf::State& x, esikf::Covariance& P);
+  // Whether the map offset is a state after the georeference (a walk rate is set).
+  bool estimates_map_offset() const {
+    return options_.map_offset_walk_horizontal_m > 0.0 || options_.map_offset_walk_vertical_m > 0.0;
+  }
+  const GnssFusionOptions& options() const { return options_; }
 
   // The LIVO time of a GNSS epoch (after the georeference).
   Time livo_time(const GnssEpoch& epoch) const;

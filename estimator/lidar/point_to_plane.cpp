@@ -1,12 +1,14 @@
 #include "estimator/lidar/point_to_plane.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "core/lie.hpp"
 
 namespace livgo::lidar {
 
+using esikf::idx::map_offset;
 using esikf::idx::pos;
 using esikf::idx::rot;
 
@@ -38,13 +40,14 @@ PointToPlaneModel::PointToPlaneModel(const VoxelMap& map,
                                      const std::vector<Eigen::Vector3d>& points_imu,
                                      const std::vector<Eigen::Matrix3d>& cov_imu,
                                      const esikf::Covariance& prior,
-                                     const PointToPlaneOptions& options)
+                                     const PointToPlaneOptions& options, bool estimate_map_offset)
     : map_(map),
       points_(points_imu),
       covariances_(cov_imu),
       prior_rot_cov_(prior.block<3, 3>(rot, rot)),
-      prior_pos_cov_(prior.block<3, 3>(pos, pos)),
-      options_(options) {}
+      prior_pos_cov_(esikf::map_relative_position_covariance(prior)),
+      options_(options),
+      estimate_map_offset_(estimate_map_offset) {}
 
 void PointToPlaneModel::associate(const esikf::State& x) {
   // Each point is matched independently against the (read-only) map: contiguous chunks of
@@ -61,8 +64,8 @@ void PointToPlaneModel::associate(const esikf::State& x) {
     out.reserve(end - begin);
     for (size_t i = begin; i < end; ++i) {
       const Eigen::Vector3d& p = points_[i];
-      const Eigen::Vector3d world = x.R * p + x.p;
-      // The gate sees the point's uncertainty in G, pose uncertainty included.
+      const Eigen::Vector3d world = x.R * p + x.p - x.map_offset;
+      // The gate sees the point's uncertainty in the map, pose uncertainty included.
       const Eigen::Matrix3d Rp_hat = x.R * hat(p);
       const Eigen::Matrix3d cov = x.R * covariances_[i] * x.R.transpose() +
                                   Rp_hat * prior_rot_cov_ * Rp_hat.transpose() + prior_pos_cov_;
@@ -84,22 +87,31 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   if (reassociate || matches_.empty()) associate(x);
   const int m = static_cast<int>(matches_.size());
   if (m == 0) return false;
+  const int cols = estimate_map_offset_ ? 9 : 6;
   out.columns = {rot, rot + 1, rot + 2, pos, pos + 1, pos + 2};
   out.min_information = options_.min_information;
-  out.column_scale.resize(6);
-  out.column_scale << options_.rotation_scale_m, options_.rotation_scale_m,
-      options_.rotation_scale_m, 1.0, 1.0, 1.0;
+  out.column_scale.resize(cols);
+  out.column_scale.head<3>().setConstant(options_.rotation_scale_m);
+  out.column_scale.tail(cols - 3).setConstant(1.0);
+  if (estimate_map_offset_) {
+    out.columns.insert(out.columns.end(), {map_offset, map_offset + 1, map_offset + 2});
+    // The rows see p - m only: the unit direction (0, a, -a)/sqrt(2) is a relative step of
+    // sqrt(2) a and so carries twice the information of a. Scaling p's and m's columns by
+    // sqrt(2) makes the weak-direction test the same as on (dtheta, dp - dm) alone.
+    out.column_scale.tail<6>().setConstant(std::sqrt(2.0));
+  }
   out.residual.resize(m);
-  out.jacobian.resize(m, 6);
+  out.jacobian.resize(m, cols);
   out.variance.resize(m);
   for (int k = 0; k < m; ++k) {
     const Match& match = matches_[k];
     const Eigen::Vector3d& p = points_[match.point];
-    const Eigen::Vector3d world = x.R * p + x.p;
+    const Eigen::Vector3d world = x.R * p + x.p - x.map_offset;
     const Eigen::Vector3d& n = match.normal;
     out.residual[k] = -n.dot(world - match.center);
     out.jacobian.block<1, 3>(k, 0) = -n.transpose() * x.R * hat(p);
     out.jacobian.block<1, 3>(k, 3) = n.transpose();
+    if (estimate_map_offset_) out.jacobian.block<1, 3>(k, 6) = -n.transpose();
     Eigen::Matrix<double, 1, 6> J_plane;
     J_plane << (world - match.center).transpose(), -n.transpose();
     const double var = (J_plane * match.plane_covariance * J_plane.transpose())(0, 0) +

@@ -1,9 +1,10 @@
 #pragma once
-// The LiDAR measurement model of the iterated update: each undistorted point, moved into G by
-// the current iterate, against the VoxelMap plane it falls on (paper eq. for r_L).
-//   h_j(x) = n_j^T (R p_j + t - q_j),  residual r_j = 0 - h_j
-//   dh/d(dtheta) = -n^T R hat(p_j),  dh/d(dp) = n^T
-//   var_j = J_plane C_plane J_plane^T + n^T R C_j R^T n,  J_plane = [(R p_j + t - q)^T, -n^T]
+// The LiDAR measurement model of the iterated update: each undistorted point, moved into the
+// map's frame by the current iterate, against the VoxelMap plane it falls on (paper eq. for
+// r_L, with livgo's map offset m: the map frame is G shifted by m).
+//   h_j(x) = n_j^T (R p_j + t - m - q_j),  residual r_j = 0 - h_j
+//   dh/d(dtheta) = -n^T R hat(p_j),  dh/d(dp) = n^T,  dh/d(dm) = -n^T
+//   var_j = J_plane C_plane J_plane^T + n^T R C_j R^T n,  J_plane = [(R p_j + t - m - q)^T, -n^T]
 #include <Eigen/Core>
 #include <vector>
 
@@ -32,9 +33,11 @@ class PointToPlaneModel : public esikf::MeasurementModel {
  public:
   // points_imu: undistorted points in the IMU frame at scan end, cov_imu their covariance in
   // that frame. The prior covariance widens the matching gate by the pose uncertainty.
+  // estimate_map_offset: the rows also touch the map-offset columns (once the offset is a
+  // state, after the georeference); otherwise the offset is a constant of the model.
   PointToPlaneModel(const VoxelMap& map, const std::vector<Eigen::Vector3d>& points_imu,
                     const std::vector<Eigen::Matrix3d>& cov_imu, const esikf::Covariance& prior,
-                    const PointToPlaneOptions& options);
+                    const PointToPlaneOptions& options, bool estimate_map_offset = false);
 
   bool linearize(const esikf::State& x, bool reassociate, esikf::Linearization& out) override;
 
@@ -54,6 +57,7 @@ class PointToPlaneModel : public esikf::MeasurementModel {
   const std::vector<Eigen::Matrix3d>& covariances_;
   Eigen::Matrix3d prior_rot_cov_, prior_pos_cov_;
   PointToPlaneOptions options_;
+  bool estimate_map_offset_;
   std::vector<Match> matches_;
 };
 

@@ -58,9 +58,10 @@ TEST(Image, ValidChecksBufferSize) {
   EXPECT_FALSE(image.valid());
 }
 
-TEST(NavState, ErrorStateDimensionIs23) {
-  // R p v bg ba (5 x 3) + gravity on S2 (2) + inverse exposure (1) + 4 clocks + drift.
-  EXPECT_EQ(NavState::kErrorDim, 5 * 3 + 2 + 1 + kNumClockSystems + 1);
+TEST(NavState, ErrorStateDimensionIs26) {
+  // R p v bg ba (5 x 3) + gravity on S2 (2) + inverse exposure (1) + 4 clocks + drift + map
+  // offset (3).
+  EXPECT_EQ(NavState::kErrorDim, 5 * 3 + 2 + 1 + kNumClockSystems + 1 + 3);
   NavState s;
   s.p = {1, 2, 3};
   EXPECT_TRUE(s.pose().isometry().translation().isApprox(s.p));

@@ -272,6 +272,32 @@ TEST(ConditionOnFix, MovesThePositionByTheKalmanWeightAndDecorrelatesIt) {
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<esikf::Covariance>(P).eigenvalues().minCoeff(), 0.0);
 }
 
+// With the map offset a state the fix moves the map with the position: p - m, what the
+// LiDAR sees, is left where it was, and its covariance is not widened.
+TEST(ConditionOnFix, WithMapOffsetMovesTheMapAlong) {
+  namespace idx = esikf::idx;
+  AlignmentResult a;
+  a.E_R_G = rot_z(0.3);
+  a.lever_arm = kLeverGuess;
+  a.rms_m = 0.5;
+  AlignmentSample fix;
+  fix.G_p_I = Eigen::Vector3d(10.0, 5.0, 0.2);
+  const Eigen::Vector3d misfit(0.6, -0.3, 0.2);
+  fix.E_p_r = a.E_R_G * (fix.G_p_I + fix.G_R_I * a.lever_arm) + a.E_p_G + misfit;
+  fix.covariance = Eigen::Matrix3d::Identity() * 0.25 * 0.25;
+  esikf::State x;
+  x.p = fix.G_p_I;
+  esikf::Covariance P = esikf::Covariance::Identity() * 0.01;
+  condition_on_fix(a, fix, x, P, true);
+  EXPECT_LT((a.E_R_G * x.p - a.E_R_G * fix.G_p_I - 0.8 * misfit).norm(), 1e-9);
+  EXPECT_LT((x.map_offset - (x.p - fix.G_p_I)).norm(), 1e-12);
+  EXPECT_LT(esikf::map_relative_position_covariance(P).norm(), 1e-12);
+  EXPECT_LT((P.block<3, 3>(idx::map_offset, idx::map_offset) -
+             Eigen::Matrix3d::Identity() * 0.05).norm(), 1e-9);
+  EXPECT_EQ(P(idx::map_offset, idx::vel), 0.0);
+  EXPECT_TRUE((P - P.transpose()).norm() < 1e-12);
+}
+
 // A fix metres beyond what the alignment's misfit and its own covariance allow is not used.
 TEST(ConditionOnFix, ImplausibleFixIsNotUsed) {
   namespace idx = esikf::idx;

@@ -171,6 +171,90 @@ TEST(PointToPlane, JacobianMatchesNumerical) {
   EXPECT_TRUE((lin.variance.array() > 0).all());
 }
 
+// With the map offset a state, the rows see p - m: Jacobian over all nine columns, and a
+// common shift of position and offset changes no residual.
+TEST(PointToPlane, MapOffsetJacobianMatchesNumerical) {
+  std::mt19937 rng(6);
+  const VoxelMap map = corner_map(0.0, rng);
+  std::vector<Eigen::Vector3d> body;
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int i = 0; i < 60; ++i) {
+    body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
+    body.push_back(Eigen::Vector3d(5.0, u(rng), u(rng)));
+    body.push_back(Eigen::Vector3d(u(rng), 5.0, u(rng)));
+  }
+  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  esikf::State x;
+  x.R = so3::exp(Eigen::Vector3d(0.01, -0.01, 0.02));
+  x.map_offset = Eigen::Vector3d(12.0, -7.0, 3.0);
+  x.p = x.map_offset + Eigen::Vector3d(0.03, -0.02, 0.01);
+  PointToPlaneModel model(map, body, cov, esikf::Covariance::Identity() * 1e-4,
+                          PointToPlaneOptions{}, true);
+  esikf::Linearization lin;
+  ASSERT_TRUE(model.linearize(x, true, lin));
+  ASSERT_GT(lin.rows(), 100);
+  ASSERT_EQ(lin.columns.size(), 9u);
+  EXPECT_EQ(lin.columns[6], esikf::idx::map_offset);
+  const double h = 1e-6;
+  for (int c = 0; c < 9; ++c) {
+    esikf::ErrorVector e = esikf::ErrorVector::Zero();
+    e[lin.columns[c]] = h;
+    esikf::Linearization plus, minus;
+    model.linearize(esikf::boxplus(x, e), false, plus);
+    model.linearize(esikf::boxplus(x, -e), false, minus);
+    const Eigen::VectorXd numeric = -(plus.residual - minus.residual) / (2 * h);
+    EXPECT_LT((lin.jacobian.col(c) - numeric).cwiseAbs().maxCoeff(), 1e-6) << "column " << c;
+  }
+  esikf::State shifted = x;
+  shifted.p += Eigen::Vector3d(0.5, -0.4, 0.3);
+  shifted.map_offset += Eigen::Vector3d(0.5, -0.4, 0.3);
+  esikf::Linearization same;
+  ASSERT_TRUE(model.linearize(shifted, false, same));
+  EXPECT_LT((same.residual - lin.residual).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// The weak-direction rule must drop the same pose directions with the offset's columns as
+// without them (plus the offset's own null space): on a bare floor the horizontal position is
+// weak; with the offset held (tiny prior) the update lands where the 6-column one does.
+TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
+  VoxelMapOptions o;
+  o.voxel_size = 1.0;
+  VoxelMap map(o);
+  std::vector<MapPoint> pts;
+  for (double a = -9.95; a < 10.0; a += 0.1) {
+    for (double b = -9.95; b < 10.0; b += 0.1) {
+      pts.push_back({Eigen::Vector3d(a, b, -2.0 + 0.02 * std::sin(0.7 * a) * std::cos(0.5 * b)),
+                     Eigen::Matrix3d::Identity() * 1e-4});
+    }
+  }
+  map.insert(pts);
+  std::vector<Eigen::Vector3d> body;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-8.0, 8.0);
+  for (int i = 0; i < 300; ++i) body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
+  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  esikf::State x0;
+  x0.p = Eigen::Vector3d(0.05, -0.03, 0.04);
+  esikf::Covariance P0 = esikf::Covariance::Identity() * 1e-2;
+  P0.block<3, 3>(esikf::idx::map_offset, esikf::idx::map_offset) =
+      Eigen::Matrix3d::Identity() * 1e-14;
+  PointToPlaneOptions po;
+  po.min_information = 1000.0;
+  esikf::IteratedUpdateOptions uo;
+  esikf::State a = x0, b = x0;
+  esikf::Covariance Pa = P0, Pb = P0;
+  PointToPlaneModel plain(map, body, cov, P0, po, false);
+  PointToPlaneModel with_offset(map, body, cov, P0, po, true);
+  const esikf::UpdateResult ra = esikf::iterated_update(a, Pa, plain, uo);
+  const esikf::UpdateResult rb = esikf::iterated_update(b, Pb, with_offset, uo);
+  ASSERT_TRUE(ra.applied && rb.applied);
+  EXPECT_GT(ra.dropped_directions, 0);
+  EXPECT_EQ(rb.dropped_directions, ra.dropped_directions + 3);
+  EXPECT_LT(std::abs(a.p.z()), 0.01);  // the floor pulls the height back
+  EXPECT_LT((b.p - b.map_offset - a.p).norm(), 1e-6);
+  EXPECT_LT(b.map_offset.norm(), 1e-6);
+}
+
 TEST(Degeneracy, CorridorIsDegenerateAlongItsAxis) {
   // Normals only along y and z: nothing constrains x.
   esikf::Covariance info = esikf::Covariance::Zero();
