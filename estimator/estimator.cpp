@@ -127,9 +127,8 @@ void Estimator::feed_gnss(const GnssEpoch& epoch) {
       gnss_->anchor_to_newest_fix(state_, covariance_);
       if (gnss_->estimates_map_offset()) {
         // From now on the map may drift from G (see GnssFusionOptions::map_offset_walk_*).
-        noise_.map_offset_walk_horizontal = gnss_->options().map_offset_walk_horizontal_m;
-        noise_.map_offset_walk_vertical = gnss_->options().map_offset_walk_vertical_m;
         map_offset_estimated_ = true;
+        set_map_offset_walk();
       }
     }
     return;
@@ -326,6 +325,16 @@ void Estimator::process_gnss(const GnssEpoch& epoch) {
   gnss_reports_.push_back(std::move(report));
 }
 
+void Estimator::set_map_offset_walk() {
+  // The map drifts from ENU while it is built from poses the LiDAR cannot hold (degenerate
+  // scans: the pose dead-reckons, and so does the map it lays down); a structured scene
+  // re-observes the map it has and keeps it where it is.
+  const fusion::GnssFusionOptions& o = gnss_->options();
+  const double scale = last_degeneracy_.degenerate ? 1.0 : o.map_offset_walk_structured_scale;
+  noise_.map_offset_walk_horizontal = scale * o.map_offset_walk_horizontal_m;
+  noise_.map_offset_walk_vertical = scale * o.map_offset_walk_vertical_m;
+}
+
 void Estimator::propagate_to(Time t, std::vector<lidar::MotionSample>* motion) {
   if (!have_last_imu_) {
     // After a gap: restart propagation at the first sample after it.
@@ -454,6 +463,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.degeneracy = degeneracy_.add(r.status == FrameStatus::ok ? u.information
                                                                : esikf::Covariance::Zero());
     last_degeneracy_ = r.degeneracy;
+    if (map_offset_estimated_) set_map_offset_walk();
   }
   r.timings.update_ms = ms_since(t0);
 

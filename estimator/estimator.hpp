@@ -163,6 +163,7 @@ class Estimator {
   bool input_finished_ = false;  // finish() was called
   bool map_started_ = false;
   bool map_offset_estimated_ = false;  // NavState::map_offset is a state (after georeference)
+  void set_map_offset_walk();  // the offset's process noise for the scene the LiDAR sees
   esikf::State state_;
   esikf::Covariance covariance_ = esikf::Covariance::Identity();
   ImuSample last_imu_;  // the IMU sample at state_.t (interpolated at scan ends)

@@ -103,6 +103,8 @@ void GnssFusionOptions::bind(ConfigSection& s) {
           "m/sqrt(s); 0 with the vertical: the map is absolute (the paper)");
   s.field("map_offset_walk_vertical_m", map_offset_walk_vertical_m,
           "the same for the map's height, m/sqrt(s)");
+  s.field("map_offset_walk_structured_scale", map_offset_walk_structured_scale,
+          "the walk rates apply while the LiDAR is degenerate, times this otherwise");
   s.section("spp", spp);
   s.section("bootstrap_filter", bootstrap_filter);
   s.section("time_calibration", time_calibration);

@@ -99,9 +99,15 @@ struct GnssFusionOptions {
   // ENU: the pseudoranges, a few rows against thousands, could not pull the state back to
   // where the GNSS puts it, and the fused position kept the alignment's error and the map's
   // drift. With a map offset state (NavState::map_offset) the LiDAR observes p - m, the GNSS
-  // p, and m random-walks at these rates, m/sqrt(s): how fast the map may drift from ENU.
+  // p, and m random-walks at these rates, m/sqrt(s): how fast the map may drift from ENU
+  // while the LiDAR is degenerate (smoothed lambda_min below degeneracy.threshold: the pose
+  // dead-reckons and lays down its map where it thinks it is), times
+  // map_offset_walk_structured_scale otherwise (a structured scene keeps re-observing its map;
+  // the urban drive's odometry holds 0.11 m over 3 km, and letting its map follow NLOS-laden
+  // pseudoranges at 0.01 m/sqrt(s) throughout took its ATE from 0.12 to 0.78 m).
   double map_offset_walk_horizontal_m = 0.0;
   double map_offset_walk_vertical_m = 0.0;
+  double map_offset_walk_structured_scale = 0.0;
 
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
   gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
