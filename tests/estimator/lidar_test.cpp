@@ -255,6 +255,68 @@ TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
   EXPECT_LT(b.map_offset.norm(), 1e-6);
 }
 
+// An absolute position fix (what the pseudoranges amount to), for the test below.
+class PositionFix : public esikf::MeasurementModel {
+ public:
+  PositionFix(Eigen::Vector3d z, double variance) : z_(std::move(z)), variance_(variance) {}
+  bool linearize(const esikf::State& x, bool, esikf::Linearization& out) override {
+    out.columns = {esikf::idx::pos, esikf::idx::pos + 1, esikf::idx::pos + 2};
+    out.residual = z_ - x.p;
+    out.jacobian = Eigen::Matrix3d::Identity();
+    out.variance = Eigen::Vector3d::Constant(variance_);
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d z_;
+  double variance_;
+};
+
+// The point of the map offset: a LiDAR-held state follows an absolute fix, and the map
+// follows with it, instead of the next scan pulling the state back onto the old map.
+TEST(PointToPlane, WithMapOffsetAnAbsoluteFixMovesStateAndMap) {
+  std::mt19937 rng(6);
+  const VoxelMap map = corner_map(0.0, rng);
+  std::vector<Eigen::Vector3d> body;
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int i = 0; i < 100; ++i) {
+    body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
+    body.push_back(Eigen::Vector3d(5.0, u(rng), u(rng)));
+    body.push_back(Eigen::Vector3d(u(rng), 5.0, u(rng)));
+  }
+  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  const Eigen::Vector3d fix(0.5, -0.3, 0.2);  // the map is this far off in G
+  PointToPlaneOptions po;
+  po.min_information = 0.0;
+  esikf::IteratedUpdateOptions uo;
+  auto run = [&](bool with_offset) {
+    esikf::State x;  // at the map's origin, where the scans put it
+    esikf::Covariance P = esikf::Covariance::Identity() * 1e-2;
+    if (with_offset) {  // as condition_on_fix leaves it: map and pose share a 1 m uncertainty
+      P.block<3, 3>(esikf::idx::pos, esikf::idx::pos) = Eigen::Matrix3d::Identity() * 1.01;
+      P.block<3, 3>(esikf::idx::map_offset, esikf::idx::map_offset) = Eigen::Matrix3d::Identity();
+      P.block<3, 3>(esikf::idx::pos, esikf::idx::map_offset) = Eigen::Matrix3d::Identity();
+      P.block<3, 3>(esikf::idx::map_offset, esikf::idx::pos) = Eigen::Matrix3d::Identity();
+    } else {
+      P.block<3, 3>(esikf::idx::pos, esikf::idx::pos) = Eigen::Matrix3d::Identity() * 1.01;
+    }
+    for (int k = 0; k < 5; ++k) {
+      PointToPlaneModel scan(map, body, cov, P, po, with_offset);
+      EXPECT_TRUE(esikf::iterated_update(x, P, scan, uo).applied);
+      PositionFix gnss(fix, 0.3 * 0.3);
+      esikf::iterated_update(x, P, gnss, uo);
+    }
+    PointToPlaneModel scan(map, body, cov, P, po, with_offset);
+    esikf::iterated_update(x, P, scan, uo);
+    return x;
+  };
+  const esikf::State held = run(false);
+  const esikf::State follows = run(true);
+  EXPECT_LT(held.p.norm(), 0.05) << held.p.transpose();  // the map wins, the fixes are lost
+  EXPECT_LT((follows.p - fix).norm(), 0.05) << follows.p.transpose();
+  EXPECT_LT((follows.p - follows.map_offset).norm(), 0.01);  // still on the map
+}
+
 TEST(Degeneracy, CorridorIsDegenerateAlongItsAxis) {
   // Normals only along y and z: nothing constrains x.
   esikf::Covariance info = esikf::Covariance::Zero();
