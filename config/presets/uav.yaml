@@ -10,3 +10,9 @@ voxel_map:
   voxel_size: 1.0
 lidar_update:
   min_information: 100000
+# The LiDAR map's height stays where the georeference put it (gnss.map_offset_walk_vertical_m
+# 0; horizontal at the default): with the default vertical walk the simulated 300 s flight's
+# height followed the fused GNSS rows down by up to 4 m in the first 80 s (1.41 m vertical RMSE,
+# ATE 1.23 m, against 0.36 / 0.46 m held), a pull the GNSS-only filter does not show (+0.1 m).
+gnss:
+  map_offset_walk_vertical_m: 0.0

@@ -105,8 +105,12 @@ struct GnssFusionOptions {
   // map_offset_walk_structured_scale otherwise (a structured scene keeps re-observing its map;
   // the urban drive's odometry holds 0.11 m over 3 km, and letting its map follow NLOS-laden
   // pseudoranges at 0.01 m/sqrt(s) throughout took its ATE from 0.12 to 0.78 m).
-  double map_offset_walk_horizontal_m = 0.0;
-  double map_offset_walk_vertical_m = 0.0;
+  // 0.02 from a sweep on the simulator's logs (seed 1; degenerate-only walk, ENU 3D / ATE m):
+  // campus 1.12 / 0.86 -> 0.81 / 0.25, open 0.42 / 0.22 -> 0.42 / 0.19, urban unchanged; but
+  // campus's corridor makes it chaotic (0.015: 1.06 / 0.47, 0.05: 2.16 / 1.51). The UAV preset
+  // keeps the vertical at 0 (see config/presets/uav.yaml).
+  double map_offset_walk_horizontal_m = 0.02;
+  double map_offset_walk_vertical_m = 0.02;
   double map_offset_walk_structured_scale = 0.0;
 
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
