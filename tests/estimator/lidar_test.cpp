@@ -139,16 +139,39 @@ VoxelMap corner_map(double noise, std::mt19937& rng) {
   return map;
 }
 
-TEST(PointToPlane, JacobianMatchesNumerical) {
-  std::mt19937 rng(6);
-  const VoxelMap map = corner_map(0.0, rng);
+// n points on each of the corner's three planes, in a body frame at the map's origin.
+std::vector<Eigen::Vector3d> corner_scan(int n, std::mt19937& rng) {
   std::vector<Eigen::Vector3d> body;
   std::uniform_real_distribution<double> u(-4.0, 4.0);
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < n; ++i) {
     body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
     body.push_back(Eigen::Vector3d(5.0, u(rng), u(rng)));
     body.push_back(Eigen::Vector3d(u(rng), 5.0, u(rng)));
   }
+  return body;
+}
+
+// Every column of lin (the model linearised at x) against central differences of the residual.
+void expect_jacobian_matches_numerical(PointToPlaneModel& model, const esikf::State& x,
+                                       const esikf::Linearization& lin) {
+  const double h = 1e-6;
+  for (size_t c = 0; c < lin.columns.size(); ++c) {
+    esikf::ErrorVector e = esikf::ErrorVector::Zero();
+    e[lin.columns[c]] = h;
+    esikf::Linearization plus, minus;
+    model.linearize(esikf::boxplus(x, e), false, plus);
+    model.linearize(esikf::boxplus(x, -e), false, minus);
+    // residual = z - h(x): dh/dd = -dr/dd.
+    const Eigen::VectorXd numeric = -(plus.residual - minus.residual) / (2 * h);
+    EXPECT_LT((lin.jacobian.col(static_cast<Eigen::Index>(c)) - numeric).cwiseAbs().maxCoeff(), 1e-6)
+        << "column " << c;
+  }
+}
+
+TEST(PointToPlane, JacobianMatchesNumerical) {
+  std::mt19937 rng(6);
+  const VoxelMap map = corner_map(0.0, rng);
+  const std::vector<Eigen::Vector3d> body = corner_scan(60, rng);
   std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
   esikf::State x;
   x.R = so3::exp(Eigen::Vector3d(0.01, -0.01, 0.02));
@@ -157,17 +180,8 @@ TEST(PointToPlane, JacobianMatchesNumerical) {
   esikf::Linearization lin;
   ASSERT_TRUE(model.linearize(x, true, lin));
   ASSERT_GT(lin.rows(), 100);
-  const double h = 1e-6;
-  for (int c = 0; c < 6; ++c) {
-    esikf::ErrorVector e = esikf::ErrorVector::Zero();
-    e[lin.columns[c]] = h;
-    esikf::Linearization plus, minus;
-    model.linearize(esikf::boxplus(x, e), false, plus);
-    model.linearize(esikf::boxplus(x, -e), false, minus);
-    // residual = z - h(x): dh/dd = -dr/dd.
-    const Eigen::VectorXd numeric = -(plus.residual - minus.residual) / (2 * h);
-    EXPECT_LT((lin.jacobian.col(c) - numeric).cwiseAbs().maxCoeff(), 1e-6) << "column " << c;
-  }
+  ASSERT_EQ(lin.columns.size(), 6u);
+  expect_jacobian_matches_numerical(model, x, lin);
   EXPECT_TRUE((lin.variance.array() > 0).all());
 }
 
@@ -176,13 +190,7 @@ TEST(PointToPlane, JacobianMatchesNumerical) {
 TEST(PointToPlane, MapOffsetJacobianMatchesNumerical) {
   std::mt19937 rng(6);
   const VoxelMap map = corner_map(0.0, rng);
-  std::vector<Eigen::Vector3d> body;
-  std::uniform_real_distribution<double> u(-4.0, 4.0);
-  for (int i = 0; i < 60; ++i) {
-    body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
-    body.push_back(Eigen::Vector3d(5.0, u(rng), u(rng)));
-    body.push_back(Eigen::Vector3d(u(rng), 5.0, u(rng)));
-  }
+  const std::vector<Eigen::Vector3d> body = corner_scan(60, rng);
   std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
   esikf::State x;
   x.R = so3::exp(Eigen::Vector3d(0.01, -0.01, 0.02));
@@ -195,16 +203,7 @@ TEST(PointToPlane, MapOffsetJacobianMatchesNumerical) {
   ASSERT_GT(lin.rows(), 100);
   ASSERT_EQ(lin.columns.size(), 9u);
   EXPECT_EQ(lin.columns[6], esikf::idx::map_offset);
-  const double h = 1e-6;
-  for (int c = 0; c < 9; ++c) {
-    esikf::ErrorVector e = esikf::ErrorVector::Zero();
-    e[lin.columns[c]] = h;
-    esikf::Linearization plus, minus;
-    model.linearize(esikf::boxplus(x, e), false, plus);
-    model.linearize(esikf::boxplus(x, -e), false, minus);
-    const Eigen::VectorXd numeric = -(plus.residual - minus.residual) / (2 * h);
-    EXPECT_LT((lin.jacobian.col(c) - numeric).cwiseAbs().maxCoeff(), 1e-6) << "column " << c;
-  }
+  expect_jacobian_matches_numerical(model, x, lin);
   esikf::State shifted = x;
   shifted.p += Eigen::Vector3d(0.5, -0.4, 0.3);
   shifted.map_offset += Eigen::Vector3d(0.5, -0.4, 0.3);
@@ -277,13 +276,7 @@ class PositionFix : public esikf::MeasurementModel {
 TEST(PointToPlane, WithMapOffsetAnAbsoluteFixMovesStateAndMap) {
   std::mt19937 rng(6);
   const VoxelMap map = corner_map(0.0, rng);
-  std::vector<Eigen::Vector3d> body;
-  std::uniform_real_distribution<double> u(-4.0, 4.0);
-  for (int i = 0; i < 100; ++i) {
-    body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
-    body.push_back(Eigen::Vector3d(5.0, u(rng), u(rng)));
-    body.push_back(Eigen::Vector3d(u(rng), 5.0, u(rng)));
-  }
+  const std::vector<Eigen::Vector3d> body = corner_scan(100, rng);
   std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
   const Eigen::Vector3d fix(0.5, -0.3, 0.2);  // the map is this far off in G
   PointToPlaneOptions po;
