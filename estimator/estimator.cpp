@@ -125,11 +125,8 @@ void Estimator::feed_gnss(const GnssEpoch& epoch) {
         << g.alignment.rms_m << " m over " << g.alignment.samples << " epochs";
       events_.push_back(o.str());
       gnss_->anchor_to_newest_fix(state_, covariance_);
-      if (gnss_->estimates_map_offset()) {
-        // From now on the map may drift from G (see GnssFusionOptions::map_offset_walk_*).
-        map_offset_estimated_ = true;
-        set_map_offset_walk();
-      }
+      // From now on the map may drift from G (see GnssFusionOptions::map_offset_walk_*).
+      if (map_offset_estimated()) set_map_offset_walk();
     }
     return;
   }
@@ -441,7 +438,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     const esikf::State prior = state_;
     const esikf::Covariance prior_cov = covariance_;
     lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, options_.lidar_update,
-                                   map_offset_estimated_);
+                                   map_offset_estimated());
     const esikf::UpdateResult u = esikf::iterated_update(state_, covariance_, model, options_.update);
     r.points_matched = model.matched();
     r.iterations = u.iterations;
@@ -463,7 +460,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.degeneracy = degeneracy_.add(r.status == FrameStatus::ok ? u.information
                                                                : esikf::Covariance::Zero());
     last_degeneracy_ = r.degeneracy;
-    if (map_offset_estimated_) set_map_offset_walk();
+    if (map_offset_estimated()) set_map_offset_walk();
   }
   r.timings.update_ms = ms_since(t0);
 
@@ -476,7 +473,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     const Eigen::Matrix3d rot_cov = covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot);
     // Before the offset is a state it is a constant (its prior variance only keeps P regular).
     const Eigen::Matrix3d pos_cov =
-        map_offset_estimated_ ? esikf::map_relative_position_covariance(covariance_)
+        map_offset_estimated() ? esikf::map_relative_position_covariance(covariance_)
                               : Eigen::Matrix3d(covariance_.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
     const Eigen::Vector3d map_p = state_.p - state_.map_offset;  // the pose in the map's frame
     for (size_t i = 0; i < body.size(); ++i) {

@@ -162,7 +162,10 @@ class Estimator {
 
   bool input_finished_ = false;  // finish() was called
   bool map_started_ = false;
-  bool map_offset_estimated_ = false;  // NavState::map_offset is a state (after georeference)
+  // NavState::map_offset is a state: after the georeference, when a walk rate is set.
+  bool map_offset_estimated() const {
+    return gnss_ && gnss_->georeferenced() && gnss_->estimates_map_offset();
+  }
   void set_map_offset_walk();  // the offset's process noise for the scene the LiDAR sees
   esikf::State state_;
   esikf::Covariance covariance_ = esikf::Covariance::Identity();
