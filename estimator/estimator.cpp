@@ -471,10 +471,8 @@ void Estimator::process_scan(const LidarScan& scan) {
     std::vector<lidar::MapPoint> world;
     world.reserve(body.size());
     const Eigen::Matrix3d rot_cov = covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot);
-    // Before the offset is a state it is a constant (its prior variance only keeps P regular).
     const Eigen::Matrix3d pos_cov =
-        map_offset_estimated() ? esikf::map_relative_position_covariance(covariance_)
-                              : Eigen::Matrix3d(covariance_.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
+        esikf::map_relative_position_covariance(covariance_, map_offset_estimated());
     const Eigen::Vector3d map_p = state_.p - state_.map_offset;  // the pose in the map's frame
     for (size_t i = 0; i < body.size(); ++i) {
       const Eigen::Matrix3d Rp_hat = state_.R * hat(body[i]);

@@ -97,7 +97,8 @@ Covariance boxminus_jacobian(const State& x, const State& x0) {
   return J;
 }
 
-Eigen::Matrix3d map_relative_position_covariance(const Covariance& P) {
+Eigen::Matrix3d map_relative_position_covariance(const Covariance& P, bool map_offset_is_state) {
+  if (!map_offset_is_state) return P.block<3, 3>(idx::pos, idx::pos);
   const Eigen::Matrix3d cross = P.block<3, 3>(idx::pos, idx::map_offset);
   return P.block<3, 3>(idx::pos, idx::pos) - cross - cross.transpose() +
          P.block<3, 3>(idx::map_offset, idx::map_offset);

@@ -51,8 +51,10 @@ ErrorVector boxminus(const State& a, const State& b);
 // current iterate with it.
 Covariance boxminus_jacobian(const State& x, const State& x0);
 
-// Covariance of p - map_offset: the position as the LiDAR map sees it.
-Eigen::Matrix3d map_relative_position_covariance(const Covariance& P);
+// Covariance of the position as the LiDAR map sees it: of p - map_offset once the offset is a
+// state; before, the offset is a constant (its prior variance only keeps P invertible for the
+// information form), so the position's own block.
+Eigen::Matrix3d map_relative_position_covariance(const Covariance& P, bool map_offset_is_state);
 
 // True when every field is finite and R is a rotation (within 1e-6).
 bool is_valid(const State& x);

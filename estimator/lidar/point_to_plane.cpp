@@ -45,8 +45,7 @@ PointToPlaneModel::PointToPlaneModel(const VoxelMap& map,
       points_(points_imu),
       covariances_(cov_imu),
       prior_rot_cov_(prior.block<3, 3>(rot, rot)),
-      prior_pos_cov_(estimate_map_offset ? esikf::map_relative_position_covariance(prior)
-                                         : Eigen::Matrix3d(prior.block<3, 3>(pos, pos))),
+      prior_pos_cov_(esikf::map_relative_position_covariance(prior, estimate_map_offset)),
       options_(options),
       estimate_map_offset_(estimate_map_offset) {}
 

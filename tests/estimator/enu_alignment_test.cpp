@@ -291,7 +291,7 @@ TEST(ConditionOnFix, WithMapOffsetMovesTheMapAlong) {
   condition_on_fix(a, fix, x, P, true);
   EXPECT_LT((a.E_R_G * x.p - a.E_R_G * fix.G_p_I - 0.8 * misfit).norm(), 1e-9);
   EXPECT_LT((x.map_offset - (x.p - fix.G_p_I)).norm(), 1e-12);
-  EXPECT_LT(esikf::map_relative_position_covariance(P).norm(), 1e-12);
+  EXPECT_LT(esikf::map_relative_position_covariance(P, true).norm(), 1e-12);
   EXPECT_LT((P.block<3, 3>(idx::map_offset, idx::map_offset) -
              Eigen::Matrix3d::Identity() * 0.05).norm(), 1e-9);
   EXPECT_EQ(P(idx::map_offset, idx::vel), 0.0);

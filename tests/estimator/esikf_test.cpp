@@ -10,6 +10,7 @@
 #include "estimator/esikf/imu_propagation.hpp"
 #include "estimator/esikf/iterated_update.hpp"
 #include "estimator/esikf/state.hpp"
+#include "tests/estimator/esikf_test_support.hpp"
 
 namespace livgo::esikf {
 namespace {
@@ -138,21 +139,7 @@ TEST(ImuPropagation, ConstantRotationIntegratesExactly) {
 }
 
 // A linear measurement of the position: the iterated update must equal the Kalman filter.
-class PositionModel : public MeasurementModel {
- public:
-  explicit PositionModel(Eigen::Vector3d z, double var) : z_(z), var_(var) {}
-  bool linearize(const State& x, bool, Linearization& out) override {
-    out.columns = {idx::pos, idx::pos + 1, idx::pos + 2};
-    out.residual = z_ - x.p;
-    out.jacobian = Eigen::Matrix3d::Identity();
-    out.variance = Eigen::Vector3d::Constant(var_);
-    return true;
-  }
-
- private:
-  Eigen::Vector3d z_;
-  double var_;
-};
+using test::PositionModel;
 
 TEST(IteratedUpdate, LinearPositionMatchesKalman) {
   State x;

@@ -11,6 +11,7 @@
 #include "estimator/lidar/preprocess.hpp"
 #include "estimator/lidar/registration.hpp"
 #include "estimator/lidar/undistortion.hpp"
+#include "tests/estimator/esikf_test_support.hpp"
 
 namespace livgo::lidar {
 namespace {
@@ -168,48 +169,39 @@ void expect_jacobian_matches_numerical(PointToPlaneModel& model, const esikf::St
   }
 }
 
+// The Jacobian against central differences, without and with the map offset as a state (then
+// the rows see p - m: nine columns, and a common shift of position and offset changes no
+// residual).
 TEST(PointToPlane, JacobianMatchesNumerical) {
   std::mt19937 rng(6);
   const VoxelMap map = corner_map(0.0, rng);
   const std::vector<Eigen::Vector3d> body = corner_scan(60, rng);
   std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
-  esikf::State x;
-  x.R = so3::exp(Eigen::Vector3d(0.01, -0.01, 0.02));
-  x.p = Eigen::Vector3d(0.03, -0.02, 0.01);
-  PointToPlaneModel model(map, body, cov, esikf::Covariance::Identity() * 1e-4, PointToPlaneOptions{});
-  esikf::Linearization lin;
-  ASSERT_TRUE(model.linearize(x, true, lin));
-  ASSERT_GT(lin.rows(), 100);
-  ASSERT_EQ(lin.columns.size(), 6u);
-  expect_jacobian_matches_numerical(model, x, lin);
-  EXPECT_TRUE((lin.variance.array() > 0).all());
-}
-
-// With the map offset a state, the rows see p - m: Jacobian over all nine columns, and a
-// common shift of position and offset changes no residual.
-TEST(PointToPlane, MapOffsetJacobianMatchesNumerical) {
-  std::mt19937 rng(6);
-  const VoxelMap map = corner_map(0.0, rng);
-  const std::vector<Eigen::Vector3d> body = corner_scan(60, rng);
-  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
-  esikf::State x;
-  x.R = so3::exp(Eigen::Vector3d(0.01, -0.01, 0.02));
-  x.map_offset = Eigen::Vector3d(12.0, -7.0, 3.0);
-  x.p = x.map_offset + Eigen::Vector3d(0.03, -0.02, 0.01);
-  PointToPlaneModel model(map, body, cov, esikf::Covariance::Identity() * 1e-4,
-                          PointToPlaneOptions{}, true);
-  esikf::Linearization lin;
-  ASSERT_TRUE(model.linearize(x, true, lin));
-  ASSERT_GT(lin.rows(), 100);
-  ASSERT_EQ(lin.columns.size(), 9u);
-  EXPECT_EQ(lin.columns[6], esikf::idx::map_offset);
-  expect_jacobian_matches_numerical(model, x, lin);
-  esikf::State shifted = x;
-  shifted.p += Eigen::Vector3d(0.5, -0.4, 0.3);
-  shifted.map_offset += Eigen::Vector3d(0.5, -0.4, 0.3);
-  esikf::Linearization same;
-  ASSERT_TRUE(model.linearize(shifted, false, same));
-  EXPECT_LT((same.residual - lin.residual).cwiseAbs().maxCoeff(), 1e-9);
+  for (const bool with_offset : {false, true}) {
+    SCOPED_TRACE(with_offset ? "map offset a state" : "no map offset");
+    esikf::State x;
+    x.R = so3::exp(Eigen::Vector3d(0.01, -0.01, 0.02));
+    if (with_offset) x.map_offset = Eigen::Vector3d(12.0, -7.0, 3.0);
+    x.p = x.map_offset + Eigen::Vector3d(0.03, -0.02, 0.01);
+    PointToPlaneModel model(map, body, cov, esikf::Covariance::Identity() * 1e-4,
+                            PointToPlaneOptions{}, with_offset);
+    esikf::Linearization lin;
+    ASSERT_TRUE(model.linearize(x, true, lin));
+    ASSERT_GT(lin.rows(), 100);
+    ASSERT_EQ(lin.columns.size(), with_offset ? 9u : 6u);
+    if (with_offset) {
+      EXPECT_EQ(lin.columns[6], esikf::idx::map_offset);
+    }
+    expect_jacobian_matches_numerical(model, x, lin);
+    EXPECT_TRUE((lin.variance.array() > 0).all());
+    if (!with_offset) continue;
+    esikf::State shifted = x;
+    shifted.p += Eigen::Vector3d(0.5, -0.4, 0.3);
+    shifted.map_offset += Eigen::Vector3d(0.5, -0.4, 0.3);
+    esikf::Linearization same;
+    ASSERT_TRUE(model.linearize(shifted, false, same));
+    EXPECT_LT((same.residual - lin.residual).cwiseAbs().maxCoeff(), 1e-9);
+  }
 }
 
 // The weak-direction rule must drop the same pose directions with the offset's columns as
@@ -254,23 +246,6 @@ TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
   EXPECT_LT(b.map_offset.norm(), 1e-6);
 }
 
-// An absolute position fix (what the pseudoranges amount to), for the test below.
-class PositionFix : public esikf::MeasurementModel {
- public:
-  PositionFix(Eigen::Vector3d z, double variance) : z_(std::move(z)), variance_(variance) {}
-  bool linearize(const esikf::State& x, bool, esikf::Linearization& out) override {
-    out.columns = {esikf::idx::pos, esikf::idx::pos + 1, esikf::idx::pos + 2};
-    out.residual = z_ - x.p;
-    out.jacobian = Eigen::Matrix3d::Identity();
-    out.variance = Eigen::Vector3d::Constant(variance_);
-    return true;
-  }
-
- private:
-  Eigen::Vector3d z_;
-  double variance_;
-};
-
 // The point of the map offset: a LiDAR-held state follows an absolute fix, and the map
 // follows with it, instead of the next scan pulling the state back onto the old map.
 TEST(PointToPlane, WithMapOffsetAnAbsoluteFixMovesStateAndMap) {
@@ -296,7 +271,7 @@ TEST(PointToPlane, WithMapOffsetAnAbsoluteFixMovesStateAndMap) {
     for (int k = 0; k < 5; ++k) {
       PointToPlaneModel scan(map, body, cov, P, po, with_offset);
       EXPECT_TRUE(esikf::iterated_update(x, P, scan, uo).applied);
-      PositionFix gnss(fix, 0.3 * 0.3);
+      test::PositionModel gnss(fix, 0.3 * 0.3);
       esikf::iterated_update(x, P, gnss, uo);
     }
     PointToPlaneModel scan(map, body, cov, P, po, with_offset);
