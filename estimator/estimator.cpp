@@ -332,6 +332,18 @@ void Estimator::set_map_offset_walk() {
   noise_.map_offset_walk_vertical = scale * o.map_offset_walk_vertical_m;
 }
 
+Estimator::Snapshot Estimator::snapshot() {
+  const esikf::ConsiderBlock* anchor = tdcp_anchor();
+  return {state_, covariance_, anchor ? *anchor : esikf::ConsiderBlock{}};
+}
+
+void Estimator::restore(const Snapshot& s) {
+  state_ = s.state;
+  covariance_ = s.covariance;
+  esikf::ConsiderBlock* anchor = tdcp_anchor();
+  if (anchor && s.anchor.size() == anchor->size()) *anchor = s.anchor;
+}
+
 void Estimator::propagate_to(Time t, std::vector<lidar::MotionSample>* motion) {
   if (!have_last_imu_) {
     // After a gap: restart propagation at the first sample after it.
@@ -355,7 +367,7 @@ void Estimator::propagate_to(Time t, std::vector<lidar::MotionSample>* motion) {
       m.accel_world = state_.R * so3::exp(0.5 * gyro * dt) * accel + state_.gravity;
       motion->push_back(m);
     }
-    esikf::propagate(state_, covariance_, last_imu_, next, noise_);
+    esikf::propagate(state_, covariance_, last_imu_, next, noise_, tdcp_anchor());
     last_imu_ = next;
   };
   while (!imu_buffer_.empty() && imu_buffer_.front().t <= t) {
@@ -378,13 +390,11 @@ void Estimator::process_scan(const LidarScan& scan) {
   t0 = Clock::now();
   std::vector<lidar::MotionSample> motion;
   motion.swap(motion_);
-  const esikf::State before = state_;
-  const esikf::Covariance before_cov = covariance_;
+  const Snapshot before = snapshot();
   propagate_to(scan.end(), &motion);
   r.timings.propagate_ms = ms_since(t0);
   if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
-    state_ = before;
-    covariance_ = before_cov;
+    restore(before);
     relocalise("propagation produced an invalid state at " + scan.end().to_iso_gpst(), 0.0);
     emit_skipped(scan, "propagation failed");
     return;
@@ -435,23 +445,19 @@ void Estimator::process_scan(const LidarScan& scan) {
   if (!map_started_) {
     r.status = FrameStatus::first_frame;
   } else {
-    const esikf::State prior = state_;
-    const esikf::Covariance prior_cov = covariance_;
+    const Snapshot prior = snapshot();
     lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, options_.lidar_update,
                                    map_offset_estimated());
-    const esikf::UpdateResult u = esikf::iterated_update(state_, covariance_, model, options_.update);
+    const esikf::UpdateResult u =
+        esikf::iterated_update(state_, covariance_, model, options_.update, tdcp_anchor());
     r.points_matched = model.matched();
     r.iterations = u.iterations;
     if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
-      state_ = prior;
-      covariance_ = prior_cov;
+      restore(prior);
       r.status = FrameStatus::imu_only;
       r.reason = "LiDAR update produced an invalid state; kept the prediction";
     } else if (!u.applied || static_cast<int>(model.matched()) < options_.limits.min_matches) {
-      if (u.applied) {
-        state_ = prior;
-        covariance_ = prior_cov;
-      }
+      if (u.applied) restore(prior);
       r.status = FrameStatus::imu_only;
       r.reason = "only " + std::to_string(model.matched()) + " plane matches";
     } else {

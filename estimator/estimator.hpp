@@ -147,6 +147,17 @@ class Estimator {
   void process_scan(const LidarScan& scan);
   // Propagates to t over the buffered IMU samples, recording the motion for undistortion.
   void propagate_to(Time t, std::vector<lidar::MotionSample>* motion);
+  // The GNSS's TDCP anchor, whose correlation with the state every propagation and update
+  // carries on (null without one).
+  esikf::ConsiderBlock* tdcp_anchor() { return gnss_ ? gnss_->tdcp_anchor_block() : nullptr; }
+  // What a failed step rolls back: state, covariance and the anchor's correlation.
+  struct Snapshot {
+    esikf::State state;
+    esikf::Covariance covariance;
+    esikf::ConsiderBlock anchor;
+  };
+  Snapshot snapshot();
+  void restore(const Snapshot& s);
   void drop(const std::string& reason);
   void emit_skipped(const LidarScan& scan, const std::string& reason);
   void relocalise(const std::string& reason, double gap_s);

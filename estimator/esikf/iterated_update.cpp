@@ -95,12 +95,15 @@ bool valid_linearization(const Linearization& lin) {
 }  // namespace
 
 UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
-                             const IteratedUpdateOptions& options) {
+                             const IteratedUpdateOptions& options, ConsiderBlock* consider) {
+  using Cross = Eigen::Matrix<double, idx::dim, Eigen::Dynamic>;
+  const bool has_consider = consider && consider->size() > 0;
   UpdateResult result;
   const State prior = x;
   const Covariance prior_cov = P;
   State iterate = x;
   Covariance posterior_cov = P;
+  Cross posterior_cross;
   bool reassociate = true;
   Linearization lin;
 
@@ -119,22 +122,45 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
     const NormalEquations ne = normal_equations(lin);
     result.information = ne.raw_HtVH;
     result.dropped_directions = ne.dropped;
+    const bool sees_consider = has_consider && lin.consider_jacobian.rows() == lin.rows() &&
+                               lin.consider_jacobian.cols() == consider->size();
+    const Cross C_it = has_consider ? Cross(J_inv * consider->cross) : Cross();
     ErrorVector step;
     // Weak directions can only be dropped from the information, so that form is used then.
-    if (lin.rows() > idx::dim || lin.min_information > 0.0) {
+    // Rows correlated with a consider block need the covariance form (their noise is not
+    // independent of the prior).
+    if (!sees_consider && (lin.rows() > idx::dim || lin.min_information > 0.0)) {
       // Information form: (P^-1 + H^T V^-1 H) d = H^T V^-1 r - P^-1 offset.
       const Covariance P_inv = P_it.ldlt().solve(Covariance::Identity());
       const Covariance A = P_inv + ne.HtVH;
       const Eigen::LDLT<Covariance> A_ldlt(A);
       step = A_ldlt.solve(ne.HtVr - P_inv * offset);
       posterior_cov = A_ldlt.solve(Covariance::Identity());
+      // I - K H = (P^-1 + H^T V^-1 H)^-1 P^-1 maps the prior's errors to the posterior's.
+      if (has_consider) posterior_cross = posterior_cov * (P_inv * C_it);
     } else {
       const Eigen::MatrixXd H = dense_jacobian(lin);
-      Eigen::MatrixXd S = H * P_it * H.transpose();
+      // Joint prior of state and consider block: S = H P H^T + H C G^T + G C^T H^T + G Pc G^T
+      // + V, K = (P H^T + C G^T) S^-1.
+      Eigen::MatrixXd PHt = P_it * H.transpose();
+      Eigen::MatrixXd S = H * PHt;
+      if (sees_consider) {
+        const Eigen::MatrixXd& G = lin.consider_jacobian;
+        const Eigen::MatrixXd HCGt = H * C_it * G.transpose();
+        S += HCGt + HCGt.transpose() + G * consider->covariance * G.transpose();
+        PHt += C_it * G.transpose();
+      }
       S.diagonal() += lin.variance;
-      const Eigen::MatrixXd K = P_it * H.transpose() * S.ldlt().solve(Eigen::MatrixXd::Identity(lin.rows(), lin.rows()));
+      const Eigen::MatrixXd K =
+          PHt * S.ldlt().solve(Eigen::MatrixXd::Identity(lin.rows(), lin.rows()));
       step = -offset + K * (lin.residual + H * offset);
-      posterior_cov = (Covariance::Identity() - K * H) * P_it;
+      // P - K (H P + G C^T) and C - K (H C + G Pc): PHt^T is H P + G C^T.
+      posterior_cov = P_it - K * PHt.transpose();
+      if (has_consider) {
+        Eigen::MatrixXd HC = H * C_it;
+        if (sees_consider) HC += lin.consider_jacobian * consider->covariance;
+        posterior_cross = C_it - K * HC;
+      }
     }
     if (!step.allFinite()) {
       result.applied = false;
@@ -153,6 +179,7 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
   if (!result.applied) return result;
   x = iterate;
   P = 0.5 * (posterior_cov + posterior_cov.transpose());
+  if (has_consider) consider->cross = posterior_cross;
   return result;
 }
 

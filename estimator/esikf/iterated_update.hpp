@@ -27,6 +27,9 @@ struct Linearization {
   // update leaves the prior alone there (Zhang et al. 2016, "solution remapping").
   double min_information = 0.0;
   Eigen::VectorXd column_scale;  // empty: all 1
+  // d h / d (consider error), rows x ConsiderBlock::size(), for rows that also depend on the
+  // consider block passed to iterated_update (TDCP on its anchor). Empty: they do not.
+  Eigen::MatrixXd consider_jacobian;
 
   int rows() const { return static_cast<int>(residual.size()); }
 };
@@ -62,7 +65,11 @@ struct UpdateResult {
   int dropped_directions = 0;  // weak directions left to the prior in the last iteration
 };
 
+// With a consider block, the update uses its uncertainty and correlation for rows with a
+// consider_jacobian (Schmidt-Kalman: the state's posterior is the one of the joint update) and
+// leaves it unchanged, except for its cross-covariance with the state, which it updates.
 UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
-                             const IteratedUpdateOptions& options);
+                             const IteratedUpdateOptions& options,
+                             ConsiderBlock* consider = nullptr);
 
 }  // namespace livgo::esikf

@@ -1,5 +1,5 @@
 #pragma once
-// The ESIKF's manifold: the navigation state of core/state.hpp with its 23-dimensional error
+// The ESIKF's manifold: the navigation state of core/state.hpp with its 26-dimensional error
 // state, boxplus/boxminus and the Jacobian of boxminus the iterated update needs.
 //
 // Error-state layout (indices into a 26-vector), as in the paper and then the map offset:
@@ -33,6 +33,16 @@ static_assert(idx::dim == NavState::kErrorDim, "error-state dimension");
 using State = NavState;
 using ErrorVector = Eigen::Matrix<double, idx::dim, 1>;
 using Covariance = Eigen::Matrix<double, idx::dim, idx::dim>;
+
+// Quantities outside the state whose errors are correlated with it, held as Schmidt "consider"
+// parameters: updates use their uncertainty but never change their value or covariance, only
+// the cross-covariance. The TDCP anchor is one: a copy of the antenna position and clocks at
+// the previous epoch, which the state has moved on from but is still correlated with.
+struct ConsiderBlock {
+  Eigen::Matrix<double, idx::dim, Eigen::Dynamic> cross;  // cov(state error, consider error)
+  Eigen::MatrixXd covariance;                             // of the consider errors
+  int size() const { return static_cast<int>(covariance.rows()); }
+};
 
 // Orthonormal basis (3x2) of the tangent plane of S2 at g. Deterministic in g, so that the
 // gravity error of two states with the same gravity is expressed in the same basis.

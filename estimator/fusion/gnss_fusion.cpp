@@ -69,6 +69,8 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("enable", enable, "tightly coupled GNSS updates (needs GNSS topics or --obs/--nav)");
   s.field("use_doppler", use_doppler, "Doppler rows");
   s.field("use_tdcp", use_tdcp, "fixed-anchor TDCP rows");
+  s.field("tdcp_anchor_uncertainty", tdcp_anchor_uncertainty,
+          "the TDCP anchor keeps its uncertainty and correlation with the state (false: exact)");
   s.field("use_pseudorange", use_pseudorange, "pseudorange rows (absolute position, clocks)");
   s.field("rejection", rejection,
           EnumNames<Rejection>{{"dual", Rejection::dual},
@@ -368,12 +370,17 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   return true;
 }
 
+void GnssFusion::decorrelate_anchor(int column) {
+  if (anchor_block_.size() > 0) anchor_block_.cross.row(column).setZero();
+}
+
 void GnssFusion::initialize_clocks(const gnss::SppSolution& spp, esikf::State& x,
-                                   esikf::Covariance& P) const {
+                                   esikf::Covariance& P) {
   // Fresh clocks carry no correlation with the rest of the state.
   auto seed = [&](int column, double value, double sigma) {
     P.row(column).setZero();
     P.col(column).setZero();
+    decorrelate_anchor(column);
     P(column, column) = sigma * sigma;
     return value;
   };
@@ -391,7 +398,12 @@ std::vector<RowLinearization> GnssFusion::linearize_rows(
     const gnss::AntennaKinematics& antenna) const {
   std::vector<RowLinearization> out;
   out.reserve(rows.size());
-  for (const auto& row : rows) out.push_back(linearize_row(row, x, antenna, anchor_));
+  const esikf::ConsiderBlock* block = anchor_uncertain() ? &anchor_block_ : nullptr;
+  const Eigen::Matrix3d anchor_position_covariance =
+      block ? Eigen::Matrix3d(block->covariance.topLeftCorner<3, 3>()) : Eigen::Matrix3d::Zero();
+  for (const auto& row : rows) {
+    out.push_back(linearize_row(row, x, antenna, anchor_, block ? &anchor_position_covariance : nullptr));
+  }
   return out;
 }
 
@@ -429,6 +441,13 @@ std::vector<GnssRow> GnssFusion::gate_rows(const std::vector<GnssRow>& rows,
   for (size_t i = 0; i < columns.size(); ++i) {
     for (size_t j = 0; j < columns.size(); ++j) Pg(i, j) = P(columns[i], columns[j]);
   }
+  // The anchor's share of a TDCP row's innovation variance: 2 H C G^T + G Pa G^T.
+  const esikf::ConsiderBlock* block = anchor_uncertain() ? &anchor_block_ : nullptr;
+  Eigen::MatrixXd Cg;
+  if (block) {
+    Cg.resize(static_cast<Eigen::Index>(columns.size()), kAnchorSize);
+    for (size_t i = 0; i < columns.size(); ++i) Cg.row(static_cast<Eigen::Index>(i)) = block->cross.row(columns[i]);
+  }
   // Mode A: the chi-square gate. Mode B takes what RAIM passed, but not what is impossible
   // given the prior (mode_b_gate_sigmas): without it NLOS that RAIM let through made an
   // always-Mode-B urban drive diverge to kilometres. `none`, the ablation, has no gate at all.
@@ -446,7 +465,12 @@ std::vector<GnssRow> GnssFusion::gate_rows(const std::vector<GnssRow>& rows,
     if (type == MeasurementType::pseudorange) ++code_rows;
     // The gate sees the noise itself, not the correlation-inflated weight of the update.
     const double v = prior[i].variance / rows[i].variance_scale;
-    const double S = (prior[i].jacobian * Pg * prior[i].jacobian.transpose())(0, 0) + v;
+    double S = (prior[i].jacobian * Pg * prior[i].jacobian.transpose())(0, 0) + v;
+    if (block && rows[i].type == RowType::tdcp) {
+      const auto& G = prior[i].anchor_jacobian;
+      S += 2.0 * (prior[i].jacobian * Cg * G.transpose())(0, 0) +
+           (G * block->covariance * G.transpose())(0, 0);
+    }
     if (!(prior[i].residual * prior[i].residual < limit * S)) {
       report.counts[type_index(type)].add(Outcome::gate);
       if (type == MeasurementType::pseudorange) ++code_rejected;
@@ -503,6 +527,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   if (fresh_drift && spp.has_velocity) {
     P.row(idx::drift).setZero();
     P.col(idx::drift).setZero();
+    decorrelate_anchor(idx::drift);
     P(idx::drift, idx::drift) = 0.5 * 0.5;
     x.clock_drift_mps = spp.clock_drift_mps;
   }
@@ -640,8 +665,9 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   if (!accepted.empty()) {
     const esikf::State before = x;
     const esikf::Covariance before_cov = P;
-    GnssUpdateModel model(std::move(accepted), geometry, anchor_);
-    const esikf::UpdateResult u = esikf::iterated_update(x, P, model, update_options);
+    esikf::ConsiderBlock* block = tdcp_anchor_block();
+    GnssUpdateModel model(std::move(accepted), geometry, anchor_, block);
+    const esikf::UpdateResult u = esikf::iterated_update(x, P, model, update_options, block);
     if (!esikf::is_valid(x) || !P.allFinite()) {
       x = before;
       P = before_cov;
@@ -662,6 +688,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   // The posterior becomes the next epoch's fixed TDCP anchor.
   anchor_.antenna_ecef = antenna_in_ecef(x, geometry).position;
   anchor_.clock_bias_m = x.clock_bias_m;
+  if (options_.tdcp_anchor_uncertainty) anchor_block_ = anchor_block(x, P, geometry);
   anchor_satellites_ = std::move(next_anchor);
   last_update_ = x.t;
   report.antenna_enu = G_to_ecef_.rotation.transpose() *

@@ -20,7 +20,6 @@
 #include <memory>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "core/config.hpp"
@@ -53,6 +52,12 @@ struct GnssFusionOptions {
   bool enable = false;
   bool use_doppler = true;
   bool use_tdcp = true;
+  // The TDCP anchor (the previous epoch's antenna and clocks) keeps its uncertainty and its
+  // correlation with the state, carried through propagation and the LiDAR updates (a Schmidt
+  // consider block): TDCP then constrains the displacement since the anchor, not the absolute
+  // position. false: the anchor is exact (the paper's fixed anchor); every epoch then collapses
+  // the position covariance to the phase noise, and pseudoranges barely move it afterwards.
+  bool tdcp_anchor_uncertainty = true;
   bool use_pseudorange = true;
   Rejection rejection = Rejection::dual;
   // Mode A's per-measurement gate, chi-square (1 dof) probability.
@@ -202,6 +207,10 @@ class GnssFusion {
     return options_.map_offset_walk_horizontal_m > 0.0 || options_.map_offset_walk_vertical_m > 0.0;
   }
   const GnssFusionOptions& options() const { return options_; }
+  // The TDCP anchor as a consider block whose cross-covariance with the state the caller's
+  // propagation and updates must carry on (see esikf::ConsiderBlock); null while there is no
+  // anchor or it is held exact.
+  esikf::ConsiderBlock* tdcp_anchor_block() { return anchor_uncertain() ? &anchor_block_ : nullptr; }
 
   // The LIVO time of a GNSS epoch (after the georeference).
   Time livo_time(const GnssEpoch& epoch) const;
@@ -241,7 +250,12 @@ class GnssFusion {
   // Feeds the GNSS-only filter and re-solves the alignment when due (after the georeference).
   bool refine(const GnssEpoch& epoch, const esikf::State& prior);
   std::optional<LivoSample> livo_at(Time t) const;
-  void initialize_clocks(const gnss::SppSolution& spp, esikf::State& x, esikf::Covariance& P) const;
+  void initialize_clocks(const gnss::SppSolution& spp, esikf::State& x, esikf::Covariance& P);
+  bool anchor_uncertain() const {
+    return last_update_ && options_.tdcp_anchor_uncertainty && anchor_block_.size() > 0;
+  }
+  // A state column restarted without correlation (fresh clocks): none with the anchor either.
+  void decorrelate_anchor(int column);
   // Steps of update(): the rows at the prior, the clock re-seeding on a common pseudorange
   // innovation (true when a clock moved), and the dual-mode gate (counts into the report).
   std::vector<RowLinearization> linearize_rows(const std::vector<GnssRow>& rows,
@@ -293,6 +307,7 @@ class GnssFusion {
   std::optional<Time> last_update_;    // LIVO time of the previous epoch's update
   std::optional<Time> last_code_update_;
   gnss::TdcpAnchor anchor_;
+  esikf::ConsiderBlock anchor_block_;  // its uncertainty (tdcp_anchor_uncertainty)
   std::map<SatelliteId, AnchorSatellite> anchor_satellites_;
   std::array<bool, kNumClockSystems> clock_initialized_{};
   int rejecting_epochs_ = 0;

@@ -30,9 +30,29 @@ gnss::AntennaKinematics antenna_in_ecef(const esikf::State& x, const AntennaGeom
                        geometry.G_to_ecef);
 }
 
+AnchorJacobian anchor_jacobian(const esikf::State& x, const AntennaGeometry& geometry) {
+  const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
+  AnchorJacobian G = AnchorJacobian::Zero();
+  G.block<3, 3>(0, idx::rot) = antenna.dposition_drotation;
+  G.block<3, 3>(0, idx::pos) = antenna.dposition_dposition;
+  G.block<kNumClockSystems, kNumClockSystems>(3, idx::clock).setIdentity();
+  return G;
+}
+
+esikf::ConsiderBlock anchor_block(const esikf::State& x, const esikf::Covariance& P,
+                                  const AntennaGeometry& geometry) {
+  const AnchorJacobian G = anchor_jacobian(x, geometry);
+  esikf::ConsiderBlock block;
+  block.cross = P * G.transpose();
+  block.covariance = G * block.cross;
+  block.covariance = 0.5 * (block.covariance + block.covariance.transpose()).eval();
+  return block;
+}
+
 RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
                                const gnss::AntennaKinematics& antenna,
-                               const gnss::TdcpAnchor& anchor) {
+                               const gnss::TdcpAnchor& anchor,
+                               const Eigen::Matrix3d* anchor_position_covariance) {
   RowLinearization out;
   out.jacobian = Eigen::Matrix<double, 1, Eigen::Dynamic>::Zero(1, kColumns);
   // Position-type rows (pseudorange, TDCP) share the antenna-position chain.
@@ -52,8 +72,16 @@ RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
     case RowType::tdcp: {
       const auto lin = gnss::linearize_tdcp(row.tdcp, anchor, antenna.position, x.clock_bias_m);
       position_row(lin.d_position, lin.d_clock);
+      out.anchor_jacobian.head<3>() = -lin.d_position;
+      out.anchor_jacobian.tail<kNumClockSystems>() = -lin.d_clock;
       out.residual = lin.residual_m;
       out.variance = lin.variance_m2;
+      if (anchor_position_covariance) {
+        const Eigen::RowVector3d lever =
+            gnss::range_gradient(row.tdcp.anchor_satellite_ecef, anchor.antenna_ecef) -
+            lin.d_position;
+        out.variance += lever * (*anchor_position_covariance) * lever.transpose();
+      }
       break;
     }
     case RowType::doppler: {
@@ -82,11 +110,22 @@ bool GnssUpdateModel::linearize(const esikf::State& x, bool /*reassociate*/,
   out.variance.resize(n);
   out.jacobian.resize(n, kColumns);
   out.columns = gnss_columns();
+  const bool uncertain_anchor = anchor_block_ && anchor_block_->size() == kAnchorSize;
+  Eigen::Matrix3d anchor_position_covariance = Eigen::Matrix3d::Zero();
+  if (uncertain_anchor) {
+    anchor_position_covariance = anchor_block_->covariance.topLeftCorner<3, 3>();
+    out.consider_jacobian.setZero(n, kAnchorSize);
+  } else {
+    out.consider_jacobian.resize(0, 0);
+  }
   for (int i = 0; i < n; ++i) {
-    const RowLinearization lin = linearize_row(rows_[static_cast<size_t>(i)], x, antenna, anchor_);
+    const RowLinearization lin =
+        linearize_row(rows_[static_cast<size_t>(i)], x, antenna, anchor_,
+                      uncertain_anchor ? &anchor_position_covariance : nullptr);
     out.residual[i] = lin.residual;
     out.variance[i] = lin.variance;
     out.jacobian.row(i) = lin.jacobian;
+    if (uncertain_anchor) out.consider_jacobian.row(i) = lin.anchor_jacobian;
   }
   return true;
 }

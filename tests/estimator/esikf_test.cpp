@@ -307,6 +307,170 @@ TEST(IteratedUpdate, NonlinearRangesConvergeToTruth) {
   EXPECT_NEAR(P(idx::accel_bias, idx::accel_bias), 10.0, 1e-9);
 }
 
+// ---- consider blocks (Schmidt): the state's posterior must be the joint update's ----
+
+// A prior over the state and a 3-dimensional consider block, correlated over the Euclidean
+// columns only (position, velocity, clocks), so the manifold plays no part in the comparison.
+struct JointPrior {
+  Eigen::MatrixXd joint;  // (dim + 3) square
+  Covariance P() const { return joint.topLeftCorner<idx::dim, idx::dim>(); }
+  ConsiderBlock block() const {
+    ConsiderBlock b;
+    b.cross = joint.topRightCorner(idx::dim, 3);
+    b.covariance = joint.bottomRightCorner(3, 3);
+    return b;
+  }
+};
+
+JointPrior random_joint_prior(std::mt19937& rng) {
+  const std::vector<int> euclidean = {idx::pos, idx::pos + 1, idx::pos + 2, idx::vel,
+                                      idx::vel + 1, idx::vel + 2, idx::clock, idx::clock + 1};
+  const int n = static_cast<int>(euclidean.size()) + 3;
+  std::normal_distribution<double> d(0.0, 1.0);
+  Eigen::MatrixXd A(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) A(i, j) = d(rng);
+  }
+  const Eigen::MatrixXd small = 0.2 * A * A.transpose() / n + 0.05 * Eigen::MatrixXd::Identity(n, n);
+  JointPrior out;
+  out.joint = Eigen::MatrixXd::Identity(idx::dim + 3, idx::dim + 3) * 0.3;
+  std::vector<int> where = euclidean;
+  for (int k = 0; k < 3; ++k) where.push_back(idx::dim + k);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) out.joint(where[i], where[j]) = small(i, j);
+  }
+  return out;
+}
+
+// z = p - c + noise: a displacement from the consider block c (as TDCP from its anchor),
+// followed by `copies` repetitions of an absolute position (pseudoranges, or LiDAR-like
+// stacks that need the information form when there is no consider row).
+class DisplacementModel : public MeasurementModel {
+ public:
+  DisplacementModel(Eigen::Vector3d displacement, bool with_displacement, int copies)
+      : z_(std::move(displacement)), with_displacement_(with_displacement), copies_(copies) {}
+  bool linearize(const State& x, bool, Linearization& out) override {
+    const int m = (with_displacement_ ? 3 : 0) + 3 * copies_;
+    out.columns = {idx::pos, idx::pos + 1, idx::pos + 2};
+    out.residual.resize(m);
+    out.jacobian = Eigen::MatrixXd::Zero(m, 3);
+    out.variance = Eigen::VectorXd::Constant(m, 0.04);
+    out.consider_jacobian = Eigen::MatrixXd::Zero(with_displacement_ ? m : 0, 3);
+    int row = 0;
+    if (with_displacement_) {
+      out.residual.head<3>() = z_ - x.p;  // the consider block's mean is 0
+      out.jacobian.topRows<3>().setIdentity();
+      out.consider_jacobian.topRows<3>() = -Eigen::Matrix3d::Identity();
+      out.variance.head<3>().setConstant(1e-4);
+      row = 3;
+    }
+    for (int c = 0; c < copies_; ++c, row += 3) {
+      out.residual.segment<3>(row) = Eigen::Vector3d(0.4, -0.3, 0.2) - x.p;
+      out.jacobian.middleRows<3>(row).setIdentity();
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector3d z_;
+  bool with_displacement_;
+  int copies_;
+};
+
+// The Kalman update of the joint state [x; c] with the same rows.
+struct JointPosterior {
+  Eigen::VectorXd dx;
+  Eigen::MatrixXd P;
+};
+JointPosterior joint_kalman(const Eigen::MatrixXd& joint, const Eigen::MatrixXd& H,
+                            const Eigen::VectorXd& r, const Eigen::VectorXd& variance) {
+  Eigen::MatrixXd S = H * joint * H.transpose();
+  S.diagonal() += variance;
+  const Eigen::MatrixXd K = joint * H.transpose() * S.inverse();
+  const Eigen::Index n = joint.rows();
+  return {K * r, (Eigen::MatrixXd::Identity(n, n) - K * H) * joint};
+}
+
+TEST(IteratedUpdate, ConsiderBlockGivesTheJointUpdatesStateAndCross) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 5; ++trial) {
+    const JointPrior prior = random_joint_prior(rng);
+    State x;
+    Covariance P = prior.P();
+    ConsiderBlock block = prior.block();
+    const Eigen::Vector3d z(0.05, 0.02, -0.03);
+    DisplacementModel model(z, true, 1);
+    const UpdateResult u = iterated_update(x, P, model, IteratedUpdateOptions{}, &block);
+    ASSERT_TRUE(u.applied);
+
+    const int m = 6, n = idx::dim + 3;
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m, n);
+    H.block<3, 3>(0, idx::pos).setIdentity();
+    H.block<3, 3>(0, idx::dim) = -Eigen::Matrix3d::Identity();
+    H.block<3, 3>(3, idx::pos).setIdentity();
+    Eigen::VectorXd r(m), variance(m);
+    r << z, 0.4, -0.3, 0.2;
+    variance << Eigen::Vector3d::Constant(1e-4), Eigen::Vector3d::Constant(0.04);
+    const JointPosterior expected = joint_kalman(prior.joint, H, r, variance);
+    EXPECT_LT((x.p - expected.dx.segment<3>(idx::pos)).norm(), 1e-9) << "trial " << trial;
+    EXPECT_LT((x.v - expected.dx.segment<3>(idx::vel)).norm(), 1e-9) << "trial " << trial;
+    EXPECT_LT((P - expected.P.topLeftCorner<idx::dim, idx::dim>()).norm(), 1e-9);
+    EXPECT_LT((block.cross - expected.P.topRightCorner(idx::dim, 3)).norm(), 1e-9);
+    // Consider: its own covariance is not updated.
+    EXPECT_TRUE(block.covariance == prior.block().covariance);
+    // Held exact instead, the same rows pull the absolute position far harder.
+    State x_exact;
+    Covariance P_exact = prior.P();
+    iterated_update(x_exact, P_exact, model, IteratedUpdateOptions{});
+    const double exact_trace = P_exact.block<3, 3>(idx::pos, idx::pos).trace();
+    const double consider_trace = P.block<3, 3>(idx::pos, idx::pos).trace();
+    EXPECT_LT(exact_trace, 0.5 * consider_trace);
+  }
+}
+
+TEST(IteratedUpdate, InformationFormCarriesTheConsiderCross) {
+  std::mt19937 rng(12);
+  const JointPrior prior = random_joint_prior(rng);
+  State x;
+  Covariance P = prior.P();
+  ConsiderBlock block = prior.block();
+  DisplacementModel model(Eigen::Vector3d::Zero(), false, 12);  // 36 rows > 26, no consider rows
+  ASSERT_TRUE(iterated_update(x, P, model, IteratedUpdateOptions{}, &block).applied);
+
+  // 12 copies of variance 0.04 are one of 0.04 / 12.
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(3, idx::dim + 3);
+  H.block<3, 3>(0, idx::pos).setIdentity();
+  const JointPosterior expected = joint_kalman(prior.joint, H, Eigen::Vector3d(0.4, -0.3, 0.2),
+                                               Eigen::Vector3d::Constant(0.04 / 12));
+  EXPECT_LT((x.p - expected.dx.segment<3>(idx::pos)).norm(), 1e-9);
+  EXPECT_LT((P - expected.P.topLeftCorner<idx::dim, idx::dim>()).norm(), 1e-9);
+  EXPECT_LT((block.cross - expected.P.topRightCorner(idx::dim, 3)).norm(), 1e-9);
+}
+
+TEST(ImuPropagation, ConsiderCrossFollowsTheTransition) {
+  std::mt19937 rng(13);
+  const State x0 = random_state(rng);
+  const JointPrior prior = random_joint_prior(rng);
+  ImuSample a, b;
+  a.t = x0.t;
+  b.t = x0.t.add_seconds(0.005);
+  a.gyro = b.gyro = Eigen::Vector3d(0.3, -0.2, 0.5);
+  a.accel = b.accel = Eigen::Vector3d(0.5, 0.2, 9.9);
+  const ProcessNoise noise;
+  const ImuTransition t = imu_transition(x0, a.gyro, a.accel, 0.005, noise);
+  State x = x0;
+  Covariance P = prior.P();
+  ConsiderBlock block = prior.block();
+  propagate(x, P, a, b, noise, &block);
+  EXPECT_LT((block.cross - t.F * prior.block().cross).norm(), 1e-12);
+  EXPECT_TRUE(block.covariance == prior.block().covariance);
+  // The state's own propagation is unchanged by the block.
+  State y = x0;
+  Covariance Py = prior.P();
+  propagate(y, Py, a, b, noise);
+  EXPECT_TRUE(P == Py);
+}
+
 class NothingModel : public MeasurementModel {
  public:
   bool linearize(const State&, bool, Linearization&) override { return false; }

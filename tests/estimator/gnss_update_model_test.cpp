@@ -518,5 +518,117 @@ TEST(GnssUpdateModel, EmptyModelHasNothingToSay) {
   EXPECT_FALSE(model.linearize(x, false, out));
 }
 
+
+// ---- the TDCP anchor's uncertainty (a consider block) ----
+
+TEST(GnssUpdateModel, AnchorJacobianMatchesCentralDifferences) {
+  const Scene s;
+  Draw draw(21);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const State x = random_state(draw);
+    const AnchorJacobian G = anchor_jacobian(x, s.geometry);
+    auto anchor_of = [&](const ErrorVector& d) {
+      const State y = esikf::boxplus(x, d);
+      Eigen::Matrix<double, kAnchorSize, 1> a;
+      a.head<3>() = antenna_in_ecef(y, s.geometry).position;
+      a.tail<kNumClockSystems>() = y.clock_bias_m;
+      return a;
+    };
+    for (int j = 0; j < idx::dim; ++j) {
+      // ECEF coordinates of ~6e6 m round to ~1e-9 m: steps of 1e-2 rad / 1 m (the antenna is
+      // linear in position and the clocks, curved by |lever arm| in rotation).
+      const double h = block_of(j) == Block::rotation ? 1e-2 : 1.0;
+      ErrorVector d = ErrorVector::Zero();
+      d[j] = h;
+      const Eigen::Matrix<double, kAnchorSize, 1> numeric =
+          (anchor_of(d) - anchor_of(-d)) / (2.0 * h);
+      const double tolerance = 1e-8 / h + (block_of(j) == Block::rotation ? kLeverArm.norm() * h * h : 0.0);
+      EXPECT_LT((G.col(j) - numeric).cwiseAbs().maxCoeff(), tolerance)
+          << "column " << j << " trial " << trial;
+    }
+  }
+}
+
+TEST(GnssUpdateModel, TdcpAnchorEntersThroughTheCurrentLineOfSight) {
+  const Scene s;
+  Draw draw(22);
+  const State x = random_state(draw);
+  const gnss::TdcpAnchor anchor = tdcp_anchor(s, x);
+  const GnssRow row = tdcp_row(s, x, anchor);
+  const gnss::AntennaKinematics antenna = antenna_in_ecef(x, s.geometry);
+  const RowLinearization lin = linearize_row(row, x, antenna, anchor);
+  // d h / d anchor: minus the epoch-k line of sight (central differences), approximated by
+  // minus the current one; the difference is the "lever" the row's variance then carries.
+  Eigen::RowVector3d numeric;
+  for (int k = 0; k < 3; ++k) {
+    gnss::TdcpAnchor plus = anchor, minus = anchor;
+    plus.antenna_ecef[k] += 1.0;
+    minus.antenna_ecef[k] -= 1.0;
+    numeric[k] = -(linearize_row(row, x, antenna, plus).residual -
+                   linearize_row(row, x, antenna, minus).residual) / 2.0;
+  }
+  const Eigen::RowVector3d lever = -numeric - (-lin.anchor_jacobian.head<3>());
+  EXPECT_GT(lever.norm(), 1e-5);  // the satellite moved ~3 km in the second
+  EXPECT_LT(lever.norm(), 1e-3);
+  const Eigen::RowVector3d current_sight = gnss::range_gradient(row.tdcp.satellite_ecef, antenna.position);
+  EXPECT_LT((lin.anchor_jacobian.head<3>() + current_sight).norm(), 1e-15);
+  gnss::ClockBiases unit = gnss::ClockBiases::Zero();
+  unit[gnss::clock_index(ClockSystem::beidou)] = -1.0;
+  EXPECT_TRUE(lin.anchor_jacobian.tail<kNumClockSystems>() == unit.transpose());
+  const Eigen::Matrix3d Pa = Eigen::Vector3d(4.0, 1.0, 9.0).asDiagonal();
+  const RowLinearization uncertain = linearize_row(row, x, antenna, anchor, &Pa);
+  EXPECT_NEAR(uncertain.variance - lin.variance, lever * Pa * lever.transpose(), 1e-12);
+  EXPECT_EQ(uncertain.residual, lin.residual);
+}
+
+// TDCP rows of four satellites at an epoch whose anchor is the state itself (nothing moved):
+// they say "no displacement", which is nothing about where the antenna is. Held exact, the
+// anchor turns them into an absolute fix with the phase noise.
+TEST(GnssUpdateModel, AnUncertainAnchorLeavesTheAbsolutePositionAlone) {
+  const Scene s;
+  Draw draw(23);
+  const State x0 = random_state(draw);
+  gnss::TdcpAnchor anchor;
+  anchor.antenna_ecef = antenna_in_ecef(x0, s.geometry).position;
+  anchor.clock_bias_m = x0.clock_bias_m;
+  const std::vector<Eigen::Vector3d> skies = {
+      Eigen::Vector3d(7.0e6, -4.0e6, 1.8e7), Eigen::Vector3d(-9.0e6, 6.0e6, 1.6e7),
+      Eigen::Vector3d(1.2e7, 9.0e6, 1.3e7), Eigen::Vector3d(-3.0e6, -1.1e7, 1.7e7),
+      Eigen::Vector3d(0.5e6, 0.3e6, 2.0e7)};
+  std::vector<GnssRow> rows;
+  for (size_t k = 0; k < skies.size(); ++k) {
+    GnssRow row = tdcp_row(s, x0, anchor);
+    row.sat = SatelliteId{GnssSystem::beidou, static_cast<int>(20 + k)};
+    row.tdcp.sat = row.sat;
+    row.tdcp.satellite_ecef = s.enu.to_ecef(skies[k]);
+    row.tdcp.anchor_satellite_ecef = row.tdcp.satellite_ecef;
+    row.tdcp.phase_difference_m =
+        gnss::predict_tdcp(row.tdcp, anchor, antenna_in_ecef(x0, s.geometry).position, x0.clock_bias_m);
+    rows.push_back(row);
+  }
+  esikf::Covariance P0 = esikf::Covariance::Identity() * 1e-2;
+  P0.block<3, 3>(idx::pos, idx::pos) = Eigen::Matrix3d::Identity();
+  P0.block<kNumClockSystems, kNumClockSystems>(idx::clock, idx::clock) =
+      Eigen::Matrix<double, kNumClockSystems, kNumClockSystems>::Identity() * 4.0;
+
+  State x = x0;
+  esikf::Covariance P = P0;
+  esikf::ConsiderBlock block = anchor_block(x0, P0, s.geometry);
+  GnssUpdateModel uncertain(rows, s.geometry, anchor, &block);
+  ASSERT_TRUE(esikf::iterated_update(x, P, uncertain, esikf::IteratedUpdateOptions{}, &block).applied);
+  EXPECT_LT((x.p - x0.p).norm(), 1e-6);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(P(idx::pos + k, idx::pos + k), 1.0, 1e-3) << k;
+  // The state is still the anchor's copy: their errors stay fully correlated.
+  const AnchorJacobian G = anchor_jacobian(x, s.geometry);
+  EXPECT_LT((block.cross - P * G.transpose()).norm(), 1e-3);
+
+  State x_exact = x0;
+  esikf::Covariance P_exact = P0;
+  GnssUpdateModel exact(rows, s.geometry, anchor);
+  ASSERT_TRUE(esikf::iterated_update(x_exact, P_exact, exact, esikf::IteratedUpdateOptions{}).applied);
+  const double exact_trace = P_exact.block<3, 3>(idx::pos, idx::pos).trace();
+  EXPECT_LT(exact_trace, 1e-2);  // phase noise 2e-5 m^2 times the geometry's dilution
+}
+
 }  // namespace
 }  // namespace livgo::fusion
