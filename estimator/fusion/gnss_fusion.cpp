@@ -28,8 +28,11 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 size_t type_index(MeasurementType type) { return static_cast<size_t>(type); }
 
 // Speed of the antenna at `lever` on a LIVO sample: what the GNSS Doppler speed measures.
+Eigen::Vector3d antenna_velocity(const LivoSample& s, const Eigen::Vector3d& lever) {
+  return s.v + s.R * s.omega.cross(lever);
+}
 double antenna_speed(const LivoSample& s, const Eigen::Vector3d& lever) {
-  return (s.v + s.R * s.omega.cross(lever)).norm();
+  return antenna_velocity(s, lever).norm();
 }
 
 using Clock = std::chrono::steady_clock;
@@ -174,9 +177,9 @@ const rtk::Navigation& GnssFusion::navigation() {
 void GnssFusion::add_livo(const LivoSample& sample) {
   if (georeferenced()) {
     if (!options_.refine_time_offset) return;
-    livo_speeds_.push_back({sample.t, antenna_speed(sample, georeference_->alignment.lever_arm)});
-    while (diff_seconds(sample.t, livo_speeds_.front().t) > options_.time_window_s + 2.0) {
-      livo_speeds_.pop_front();
+    livo_velocities_.push_back({sample.t, antenna_velocity(sample, georeference_->alignment.lever_arm)});
+    while (diff_seconds(sample.t, livo_velocities_.front().t) > options_.time_window_s + 2.0) {
+      livo_velocities_.pop_front();
     }
     return;
   }
@@ -322,11 +325,25 @@ Eigen::Matrix3d GnssFusion::to_enu_rotation(const Eigen::Matrix3d& G_R) const {
 // ---- updates --------------------------------------------------------------------------------
 
 void GnssFusion::recalibrate_time_offset() {
-  if (!options_.refine_time_offset || livo_speeds_.size() < 2 || gnss_speeds_.size() < 2) return;
-  const Time t0 = livo_speeds_.front().t;
+  if (!options_.refine_time_offset || livo_velocities_.size() < 2 || gnss_velocities_.size() < 2) return;
+  const Time t0 = livo_velocities_.front().t;
+  // First by the velocity vectors in ENU (the alignment is known by now): turns time the
+  // offset where speed alone cannot, at constant speed.
+  std::vector<VelocitySample> livo_velocity, gnss_velocity;
+  const Eigen::Matrix3d& E_R_G = georeference_->alignment.E_R_G;
+  for (const auto& s : livo_velocities_) livo_velocity.push_back({diff_seconds(s.t, t0), E_R_G * s.velocity});
+  for (const auto& s : gnss_velocities_) gnss_velocity.push_back({diff_seconds(s.t, t0), s.velocity});
+  const TimeOffsetEstimate by_velocity = refine_time_offset_by_velocity(
+      livo_velocity, gnss_velocity, georeference_->time_offset_s, options_.time_calibration);
+  if (by_velocity.ok) {
+    georeference_->time_offset_s = by_velocity.offset_s;
+    georeference_->time_calibration = by_velocity;
+    return;
+  }
+  // Else the speed DTW again, as at the start.
   std::vector<SpeedSample> livo, gnss;
-  for (const auto& s : livo_speeds_) livo.push_back({diff_seconds(s.t, t0), s.speed_mps});
-  for (const auto& s : gnss_speeds_) gnss.push_back({diff_seconds(s.t, t0), s.speed_mps});
+  for (const auto& s : livo_velocities_) livo.push_back({diff_seconds(s.t, t0), s.velocity.norm()});
+  for (const auto& s : gnss_velocities_) gnss.push_back({diff_seconds(s.t, t0), s.velocity.norm()});
   const TimeOffsetEstimate e = estimate_time_offset(livo, gnss, options_.time_calibration);
   if (!e.ok) return;
   // Only a clearly better fit replaces the offset in use: at near-constant speed (a UAV at
@@ -515,9 +532,9 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   // RAIM screening from the predicted antenna position (paper: "GNSS Internal Integrity").
   const gnss::SppSolution spp = gnss::solve_spp(epoch, nav, options_.spp, antenna.position);
   if (options_.refine_time_offset && spp.valid() && spp.has_velocity) {
-    gnss_speeds_.push_back({epoch.t, spp.velocity_ecef.norm()});
-    while (diff_seconds(epoch.t, gnss_speeds_.front().t) > options_.time_window_s) {
-      gnss_speeds_.pop_front();
+    gnss_velocities_.push_back({epoch.t, enu_->rotation_from_ecef() * spp.velocity_ecef});
+    while (diff_seconds(epoch.t, gnss_velocities_.front().t) > options_.time_window_s) {
+      gnss_velocities_.pop_front();
     }
   }
   const gnss::SlipReport slips = slips_.update(epoch);

@@ -93,7 +93,8 @@ struct GnssFusionOptions {
   bool follow_gravity = true;
   double refine_every_s = 10.0;
   double refine_sample_s = 1.0;
-  // The time offset too, by the same DTW over the last time_window_s: the first calibration
+  // The time offset too, over the last time_window_s (by the velocity vectors, else by the
+  // speed DTW as at the start): the first calibration
   // reads the odometry's speed while it starts, when LIO lags (54 ms on the urban drive's
   // first 30 s against 2 ms later).
   bool refine_time_offset = true;
@@ -292,11 +293,11 @@ class GnssFusion {
   std::optional<Georeference> georeference_;
   std::vector<AlignmentSample> refine_samples_;
   std::optional<AlignmentSample> pending_sample_;
-  struct TimedSpeed {
+  struct TimedVelocity {
     Time t;
-    double speed_mps;
+    Eigen::Vector3d velocity;  // LIVO: the antenna's in G; GNSS: Doppler velocity in ENU
   };
-  std::deque<TimedSpeed> livo_speeds_, gnss_speeds_;  // after the georeference
+  std::deque<TimedVelocity> livo_velocities_, gnss_velocities_;  // after the georeference
   void recalibrate_time_offset();
   std::optional<Time> last_refine_sample_, last_refine_;
   int refinements_ = 0;

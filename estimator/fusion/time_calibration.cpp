@@ -17,6 +17,10 @@ void TimeCalibrationOptions::bind(ConfigSection& s) {
           "max - min GNSS speed needed (a constant speed has no timing)");
   s.field("refine_window_s", refine_window_s, "+- around the DTW offset for the refinement");
   s.field("max_rms_mps", max_rms_mps, "speed misfit at the refined offset above this: not trusted");
+  s.field("velocity_window_s", velocity_window_s,
+          "+- around the offset in use for the velocity refinement, s");
+  s.field("max_velocity_sigma_s", max_velocity_sigma_s,
+          "the velocity refinement's offset is used when its standard error is below this, s");
 }
 
 namespace {
@@ -64,6 +68,42 @@ Misfit misfit(const std::vector<SpeedSample>& livo, const std::vector<SpeedSampl
     ++n;
   }
   return n > 0 ? Misfit{sum / n, n} : Misfit{};
+}
+
+// Minimum of f on [a, b]: a scan at `step` (f need not be unimodal there), then a
+// golden-section search in the bracket around the best scan point.
+template <typename F>
+double minimize_on(double a, double b, double step, F f) {
+  const int steps = std::max(1, static_cast<int>(std::ceil((b - a) / step)));
+  const double h = (b - a) / steps;
+  double best = a, best_f = f(a);
+  for (int k = 1; k <= steps; ++k) {
+    const double v = f(a + k * h);
+    if (v < best_f) {
+      best = a + k * h;
+      best_f = v;
+    }
+  }
+  double lo = std::max(a, best - h), hi = std::min(b, best + h);
+  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  while (hi - lo > 1e-7) {
+    if (f1 <= f2) {  // the minimum is in [lo, x2]
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - r * (hi - lo);
+      f1 = f(x1);
+    } else {  // in [x1, hi]
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + r * (hi - lo);
+      f2 = f(x2);
+    }
+  }
+  return f(0.5 * (lo + hi)) <= best_f ? 0.5 * (lo + hi) : best;
 }
 
 // Banded DTW: GNSS samples are rows (every one matched, in order), the LIVO grid t0 + j*step
@@ -182,41 +222,10 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
   // The median ignores the stretches where the path runs along one row or column.
   e.dtw_offset_s = median(offsets);
 
-  // Fine: scan the window at the grid step (the misfit need not be unimodal there), then a
-  // golden-section search in the bracket around the best scan point.
+  // Fine: the misfit's minimum in a window around the DTW offset.
   const double a = std::max(e.dtw_offset_s - o.refine_window_s, -o.max_offset_s);
   const double b = std::min(e.dtw_offset_s + o.refine_window_s, o.max_offset_s);
-  auto mse = [&](double x) { return misfit(livo, gnss, x).mse; };
-  const int steps = std::max(1, static_cast<int>(std::ceil((b - a) / o.grid_s)));
-  const double h = (b - a) / steps;
-  double best = a, best_mse = mse(a);
-  for (int k = 1; k <= steps; ++k) {
-    const double f = mse(a + k * h);
-    if (f < best_mse) {
-      best = a + k * h;
-      best_mse = f;
-    }
-  }
-  double lo = std::max(a, best - h), hi = std::min(b, best + h);
-  const double r = 0.5 * (std::sqrt(5.0) - 1.0);
-  double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
-  double f1 = mse(x1), f2 = mse(x2);
-  while (hi - lo > 1e-7) {
-    if (f1 <= f2) {  // the minimum is in [lo, x2]
-      hi = x2;
-      x2 = x1;
-      f2 = f1;
-      x1 = hi - r * (hi - lo);
-      f1 = mse(x1);
-    } else {  // in [x1, hi]
-      lo = x1;
-      x1 = x2;
-      f1 = f2;
-      x2 = lo + r * (hi - lo);
-      f2 = mse(x2);
-    }
-  }
-  e.offset_s = mse(0.5 * (lo + hi)) <= best_mse ? 0.5 * (lo + hi) : best;
+  e.offset_s = minimize_on(a, b, o.grid_s, [&](double x) { return misfit(livo, gnss, x).mse; });
 
   const Misfit m = misfit(livo, gnss, e.offset_s);
   e.samples = m.samples;
@@ -230,6 +239,84 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
   } else if (b - a > 2 * edge && (e.offset_s - a < edge || b - e.offset_s < edge)) {
     // Still falling at the edge: the true offset lies outside the band (or the DTW was wrong).
     e.reason = format("misfit smallest at the edge of the searched offsets [%.3g, %.3g] s", a, b);
+  } else {
+    e.ok = true;
+  }
+  return e;
+}
+
+namespace {
+
+Eigen::Vector3d velocity_at(const std::vector<VelocitySample>& s, double t) {
+  const auto hi = std::upper_bound(s.begin(), s.end(), t,
+                                   [](double v, const VelocitySample& x) { return v < x.t_s; });
+  if (hi == s.begin()) return s.front().velocity_mps;
+  if (hi == s.end()) return s.back().velocity_mps;
+  const auto lo = hi - 1;
+  const double w = (t - lo->t_s) / (hi->t_s - lo->t_s);
+  return lo->velocity_mps + w * (hi->velocity_mps - lo->velocity_mps);
+}
+
+// Mean squared velocity difference (all three components) over the GNSS samples inside the
+// LIVO span.
+Misfit velocity_misfit(const std::vector<VelocitySample>& livo,
+                       const std::vector<VelocitySample>& gnss, double offset) {
+  double sum = 0.0;
+  int n = 0;
+  for (const VelocitySample& g : gnss) {
+    const double t = g.t_s - offset;
+    if (t < livo.front().t_s || t > livo.back().t_s) continue;
+    sum += (g.velocity_mps - velocity_at(livo, t)).squaredNorm();
+    ++n;
+  }
+  return n > 0 ? Misfit{sum / n, n} : Misfit{};
+}
+
+bool increasing(const std::vector<VelocitySample>& s) {
+  for (size_t k = 1; k < s.size(); ++k)
+    if (!(s[k].t_s > s[k - 1].t_s)) return false;
+  return true;
+}
+
+}  // namespace
+
+TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySample>& livo,
+                                                  const std::vector<VelocitySample>& gnss,
+                                                  double initial_s,
+                                                  const TimeCalibrationOptions& o) {
+  TimeOffsetEstimate e;
+  e.from_velocity = true;
+  e.dtw_offset_s = initial_s;
+  if (!(o.grid_s > 0.0) || !(o.velocity_window_s > 0.0)) {
+    e.reason = "invalid options: need grid_s > 0, velocity_window_s > 0";
+    return e;
+  }
+  if (livo.size() < 2 || gnss.size() < 3 || !increasing(livo) || !increasing(gnss)) {
+    e.reason = "need >= 2 LIVO and >= 3 GNSS velocities, each in increasing time";
+    return e;
+  }
+  auto mse = [&](double x) { return velocity_misfit(livo, gnss, x).mse; };
+  const double a = initial_s - o.velocity_window_s, b = initial_s + o.velocity_window_s;
+  e.offset_s = minimize_on(a, b, o.grid_s, mse);
+  const Misfit m = velocity_misfit(livo, gnss, e.offset_s);
+  e.samples = m.samples;
+  if (m.samples < 3) {
+    e.reason = "fewer than 3 GNSS velocities inside the LIVO span";
+    return e;
+  }
+  e.rms_mps = std::sqrt(m.mse);
+  // Gauss-Newton: J = N mse, J'' = 2 sum |dr/dt|^2 = N c, so var = sigma^2 / (N c / 2), with
+  // sigma^2 = mse / 3 per component.
+  const double h = o.grid_s;
+  const double c = (mse(e.offset_s + h) - 2.0 * m.mse + mse(e.offset_s - h)) / (h * h);
+  e.sigma_s = c > 0.0 && std::isfinite(c) ? std::sqrt(2.0 * m.mse / (3.0 * m.samples * c)) : kInf;
+  const double edge = 1e-6;
+  if (e.offset_s - a < edge || b - e.offset_s < edge) {
+    e.reason = format("velocity misfit smallest at the edge of the searched offsets [%.3g, %.3g] s",
+                      a, b);
+  } else if (!(e.sigma_s <= o.max_velocity_sigma_s)) {
+    e.reason = format("offset standard error %.3g s above %.3g s (too little turning or speed "
+                      "change in the window)", e.sigma_s, o.max_velocity_sigma_s);
   } else {
     e.ok = true;
   }

@@ -8,6 +8,7 @@
 //
 // Convention: offset = t_gnss - t_livo for the same instant (the simulator's
 // gnss_time_offset_s): a GNSS epoch tagged t_g happened at LIVO time t_g - offset.
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -28,22 +29,47 @@ struct TimeCalibrationOptions {
   double min_speed_range_mps = 0.5;  // max - min GNSS speed: a constant speed has no timing
   double refine_window_s = 0.05;     // +- around the DTW offset for the refinement
   double max_rms_mps = 0.5;     // speed misfit at the refined offset above this: not trusted
+  // Velocity refinement (after the alignment): +- around the offset in use, and the largest
+  // standard error of an offset it hands back (straight lines at constant velocity time
+  // nothing; turns and speed changes do).
+  double velocity_window_s = 0.1;
+  double max_velocity_sigma_s = 0.004;
   void bind(ConfigSection& s);
+};
+
+// A velocity in a common frame (ENU: GNSS Doppler velocity, and LIVO's once E_R_G is known).
+struct VelocitySample {
+  double t_s = 0.0;
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
 };
 
 struct TimeOffsetEstimate {
   bool ok = false;
   std::string reason;        // why not ok (too short, too little speed variation, misfit)
   double offset_s = 0.0;     // refined
-  double dtw_offset_s = 0.0; // median along the DTW path, before refinement
+  double dtw_offset_s = 0.0; // median along the DTW path (velocity: the offset it started from)
   double rms_mps = 0.0;      // speed misfit at offset_s over the matched samples
   int samples = 0;           // GNSS samples inside the LIVO span at offset_s
+  // By the velocity refinement (rms_mps is then the velocity misfit), with the standard error
+  // of offset_s from the misfit's curvature (0 for the speed DTW, which has none).
+  bool from_velocity = false;
+  double sigma_s = 0.0;
 };
 
 // `livo` and `gnss` must be in increasing time. LIVO speeds are linearly interpolated.
 TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
                                         const std::vector<SpeedSample>& gnss,
                                         const TimeCalibrationOptions& options);
+
+// The offset near `initial_s` that best matches the velocity vectors: a least-squares fit of
+// GNSS velocity against the interpolated LIVO velocity at t - offset, within
+// +- velocity_window_s. Speed alone cannot time a constant-speed turn (a UAV's racetrack); the
+// direction of the velocity can. ok only when the standard error is below max_velocity_sigma_s
+// and the minimum is inside the window.
+TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySample>& livo,
+                                                  const std::vector<VelocitySample>& gnss,
+                                                  double initial_s,
+                                                  const TimeCalibrationOptions& options);
 
 // RMS of GNSS speed minus the interpolated LIVO speed at t - offset_s, over the GNSS samples
 // inside the LIVO span (the refinement's objective); infinity when none is inside.

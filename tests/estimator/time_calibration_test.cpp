@@ -116,6 +116,87 @@ TEST(TimeCalibration, NoOverlapIsRefused) {
   EXPECT_FALSE(e.reason.empty());
 }
 
+// ---- refine_time_offset_by_velocity ----
+
+// A racetrack at constant speed (a UAV at cruise: 20 m/s, 200 m straights, 100 m turn radius)
+// and, for comparison, a straight line at constant velocity.
+Eigen::Vector3d racetrack_velocity(double t) {
+  const double v = 20.0, straight = 200.0, radius = 100.0;
+  const double turn = kPi * radius, lap = 2.0 * (straight + turn);
+  double s = std::fmod(v * t, lap);
+  double heading = 0.0;
+  if (s < straight) {
+    heading = 0.0;
+  } else if ((s -= straight) < turn) {
+    heading = s / radius;
+  } else if ((s -= turn) < straight) {
+    heading = kPi;
+  } else {
+    heading = kPi + (s - straight) / radius;
+  }
+  return Eigen::Vector3d(v * std::cos(heading), v * std::sin(heading), 0.3 * std::sin(0.2 * t));
+}
+
+std::vector<VelocitySample> sample_velocity(double rate_hz, double t0, double duration,
+                                            double offset, double noise, bool straight,
+                                            std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<VelocitySample> out;
+  for (int k = 0; t0 + k / rate_hz < duration; ++k) {
+    const double t = t0 + k / rate_hz;
+    const Eigen::Vector3d v = straight ? Eigen::Vector3d(20.0, 1.0, 0.0) : racetrack_velocity(t - offset);
+    out.push_back({t, v + noise * Eigen::Vector3d(n(rng), n(rng), n(rng))});
+  }
+  return out;
+}
+
+TEST(TimeCalibration, VelocityTimesAConstantSpeedTurn) {
+  std::mt19937 rng(21);
+  const auto livo = sample_velocity(10.0, 0.0, 60.0, 0.0, 0.02, false, rng);
+  const auto gnss = sample_velocity(10.0, 0.013, 60.0, 0.12, 0.05, false, rng);
+  // The speed is constant: the speed DTW has nothing to go on.
+  std::vector<SpeedSample> livo_speed, gnss_speed;
+  for (const auto& s : livo) livo_speed.push_back({s.t_s, s.velocity_mps.norm()});
+  for (const auto& s : gnss) gnss_speed.push_back({s.t_s, s.velocity_mps.norm()});
+  EXPECT_FALSE(estimate_time_offset(livo_speed, gnss_speed, TimeCalibrationOptions{}).ok);
+  // The velocity, started 40 ms off (as the UAV's speed DTW), finds it.
+  const TimeOffsetEstimate e =
+      refine_time_offset_by_velocity(livo, gnss, 0.08, TimeCalibrationOptions{});
+  ASSERT_TRUE(e.ok) << e.reason;
+  EXPECT_TRUE(e.from_velocity);
+  EXPECT_NEAR(e.offset_s, 0.12, 0.002);
+  EXPECT_GT(e.sigma_s, 0.0);
+  EXPECT_LT(e.sigma_s, 0.002);
+  // The standard error is honest: the error is within a few sigma.
+  EXPECT_LT(std::abs(e.offset_s - 0.12), 4.0 * e.sigma_s + 1e-4);
+  EXPECT_NEAR(e.rms_mps, 0.05 * std::sqrt(3.0), 0.02);
+}
+
+TEST(TimeCalibration, VelocityRefusesAStraightLine) {
+  std::mt19937 rng(22);
+  const auto livo = sample_velocity(10.0, 0.0, 60.0, 0.0, 0.02, true, rng);
+  const auto gnss = sample_velocity(10.0, 0.0, 60.0, 0.12, 0.05, true, rng);
+  const TimeOffsetEstimate e =
+      refine_time_offset_by_velocity(livo, gnss, 0.1, TimeCalibrationOptions{});
+  EXPECT_FALSE(e.ok);
+  EXPECT_FALSE(e.reason.empty());
+}
+
+TEST(TimeCalibration, VelocityRefusesBadInput) {
+  std::mt19937 rng(23);
+  const auto livo = sample_velocity(10.0, 0.0, 30.0, 0.0, 0.02, false, rng);
+  auto gnss = sample_velocity(10.0, 0.0, 30.0, 0.12, 0.05, false, rng);
+  EXPECT_FALSE(refine_time_offset_by_velocity({}, gnss, 0.1, TimeCalibrationOptions{}).ok);
+  EXPECT_FALSE(refine_time_offset_by_velocity(livo, {}, 0.1, TimeCalibrationOptions{}).ok);
+  std::swap(gnss[3], gnss[4]);
+  EXPECT_FALSE(refine_time_offset_by_velocity(livo, gnss, 0.1, TimeCalibrationOptions{}).ok);
+  // A truth beyond the window: the minimum sits on its edge.
+  const auto far = sample_velocity(10.0, 0.0, 30.0, 0.5, 0.05, false, rng);
+  const TimeOffsetEstimate e = refine_time_offset_by_velocity(livo, far, 0.1, TimeCalibrationOptions{});
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.reason.find("edge"), std::string::npos) << e.reason;
+}
+
 TEST(TimeCalibration, OptionsBindFromYaml) {
   const Config config = Config::from_string(
       "gnss_time_calibration:\n  max_offset_s: 0.3\n  grid_s: 0.01\n", "test.yaml");
