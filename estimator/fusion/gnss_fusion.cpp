@@ -232,6 +232,7 @@ bool GnssFusion::add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector
     // was the odometry's start-up lag instead, which the later re-calibration removes.)
     b.has_speed = f.spp.has_velocity;
     b.speed_mps = f.spp.velocity_ecef.norm();
+    b.velocity_enu = R * f.spp.velocity_ecef;
     bootstrap_.push_back(b);
     while (diff_seconds(epoch.t, bootstrap_.front().t_gnss) > options_.bootstrap_window_s) {
       bootstrap_.pop_front();
@@ -258,7 +259,7 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   for (const auto& b : bootstrap_) {
     if (b.has_speed) gnss_speed.push_back({diff_seconds(b.t_gnss, t0), b.speed_mps});
   }
-  const TimeOffsetEstimate offset =
+  TimeOffsetEstimate offset =
       estimate_time_offset(livo_speed, gnss_speed, options_.time_calibration);
   if (!offset.ok) {
     bootstrap_status_ = "time calibration: " + offset.reason;
@@ -266,23 +267,51 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   }
   std::vector<AlignmentSample> samples;
   std::vector<Time> sample_times;
-  for (const auto& b : bootstrap_) {
-    const Time t_livo = b.t_gnss.add_seconds(-offset.offset_s);
-    const auto s = livo_at(t_livo);
-    if (!s) continue;
-    sample_times.push_back(t_livo);
-    AlignmentSample a;
-    a.G_R_I = s->R;
-    a.G_p_I = s->p;
-    a.E_p_r = b.antenna_enu;
-    a.covariance = b.covariance;
-    samples.push_back(a);
-  }
-  const AlignmentResult alignment =
-      align_to_enu(samples, gravity_G, lever_arm_guess_, options_.alignment);
+  auto align = [&](double offset_s) {
+    samples.clear();
+    sample_times.clear();
+    for (const auto& b : bootstrap_) {
+      const Time t_livo = b.t_gnss.add_seconds(-offset_s);
+      const auto s = livo_at(t_livo);
+      if (!s) continue;
+      sample_times.push_back(t_livo);
+      AlignmentSample a;
+      a.G_R_I = s->R;
+      a.G_p_I = s->p;
+      a.E_p_r = b.antenna_enu;
+      a.covariance = b.covariance;
+      samples.push_back(a);
+    }
+    return align_to_enu(samples, gravity_G, lever_arm_guess_, options_.alignment);
+  };
+  AlignmentResult alignment = align(offset.offset_s);
   if (!alignment.ok) {
     bootstrap_status_ = "alignment: " + alignment.reason;
     return false;
+  }
+  // With E_R_G known, the velocity vectors time the offset better than the speed (turns at
+  // constant speed); the bootstrap's LIVO is still pure odometry, so the fit is not pulled
+  // towards an offset already in use (as it is later, when Doppler shapes the velocity).
+  {
+    std::vector<VelocitySample> livo_velocity, gnss_velocity;
+    for (const auto& s : livo_) {
+      livo_velocity.push_back(
+          {diff_seconds(s.t, t0), alignment.E_R_G * antenna_velocity(s, alignment.lever_arm)});
+    }
+    for (const auto& b : bootstrap_) {
+      if (b.has_speed) gnss_velocity.push_back({diff_seconds(b.t_gnss, t0), b.velocity_enu});
+    }
+    const TimeOffsetEstimate by_velocity = refine_time_offset_by_velocity(
+        livo_velocity, gnss_velocity, offset.offset_s, options_.time_calibration);
+    if (by_velocity.ok) {
+      const AlignmentResult again = align(by_velocity.offset_s);
+      if (again.ok) {
+        offset = by_velocity;
+        alignment = again;
+      } else {
+        align(offset.offset_s);  // the samples of the alignment kept
+      }
+    }
   }
   Georeference g;
   g.enu_origin = enu_->origin();
@@ -528,6 +557,11 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   }
   const AntennaGeometry geometry{G_to_ecef_, g.alignment.lever_arm, gyro};
   const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
+  // The anchor's antenna through the map in use now: TDCP compares two antenna positions of
+  // the state, so both must go through the same G -> ECEF. Through the previous epoch's map,
+  // a re-tilt (follow_gravity, every epoch) read as a displacement of tilt times the distance
+  // from G's origin: centimetres per epoch hundreds of metres out.
+  anchor_.antenna_ecef = G_to_ecef_.rotation * anchor_antenna_G_ + G_to_ecef_.translation;
 
   // RAIM screening from the predicted antenna position (paper: "GNSS Internal Integrity").
   const gnss::SppSolution spp = gnss::solve_spp(epoch, nav, options_.spp, antenna.position);
@@ -703,6 +737,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     pending_sample_.reset();
   }
   // The posterior becomes the next epoch's fixed TDCP anchor.
+  anchor_antenna_G_ = x.p + x.R * geometry.lever_arm;
   anchor_.antenna_ecef = antenna_in_ecef(x, geometry).position;
   anchor_.clock_bias_m = x.clock_bias_m;
   if (options_.tdcp_anchor_uncertainty) anchor_block_ = anchor_block(x, P, geometry);

@@ -239,6 +239,7 @@ class GnssFusion {
     Eigen::Vector3d antenna_enu;
     Eigen::Matrix3d covariance;
     double speed_mps;
+    Eigen::Vector3d velocity_enu;  // the Doppler velocity (when has_speed)
     bool has_speed;
   };
   struct AnchorSatellite {
@@ -308,6 +309,7 @@ class GnssFusion {
   std::optional<Time> last_update_;    // LIVO time of the previous epoch's update
   std::optional<Time> last_code_update_;
   gnss::TdcpAnchor anchor_;
+  Eigen::Vector3d anchor_antenna_G_ = Eigen::Vector3d::Zero();  // anchor_'s antenna in G
   esikf::ConsiderBlock anchor_block_;  // its uncertainty (tdcp_anchor_uncertainty)
   std::map<SatelliteId, AnchorSatellite> anchor_satellites_;
   std::array<bool, kNumClockSystems> clock_initialized_{};
