@@ -33,22 +33,28 @@ std::string format(const char* text, double a, double b) {
   return buffer;
 }
 
-// `!(a > b)` also rejects NaN times.
-bool increasing(const std::vector<SpeedSample>& s) {
+// `!(a > b)` also rejects NaN times. For speed and velocity samples.
+template <typename Sample>
+bool increasing(const std::vector<Sample>& s) {
   for (size_t k = 1; k < s.size(); ++k)
     if (!(s[k].t_s > s[k - 1].t_s)) return false;
   return true;
 }
 
-// Linear interpolation, clamped to the end samples.
-double speed_at(const std::vector<SpeedSample>& s, double t) {
+// Linear interpolation of a sample's member, clamped to the end samples.
+template <typename Sample, typename Value>
+Value value_at(const std::vector<Sample>& s, double t, Value Sample::*value) {
   const auto hi = std::upper_bound(s.begin(), s.end(), t,
-                                   [](double v, const SpeedSample& x) { return v < x.t_s; });
-  if (hi == s.begin()) return s.front().speed_mps;
-  if (hi == s.end()) return s.back().speed_mps;
+                                   [](double v, const Sample& x) { return v < x.t_s; });
+  if (hi == s.begin()) return s.front().*value;
+  if (hi == s.end()) return s.back().*value;
   const auto lo = hi - 1;
   const double w = (t - lo->t_s) / (hi->t_s - lo->t_s);
-  return lo->speed_mps + w * (hi->speed_mps - lo->speed_mps);
+  return (*lo).*value + w * ((*hi).*value - (*lo).*value);
+}
+
+double speed_at(const std::vector<SpeedSample>& s, double t) {
+  return value_at(s, t, &SpeedSample::speed_mps);
 }
 
 // Mean squared speed difference over the GNSS samples that land inside the LIVO span.
@@ -248,13 +254,7 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
 namespace {
 
 Eigen::Vector3d velocity_at(const std::vector<VelocitySample>& s, double t) {
-  const auto hi = std::upper_bound(s.begin(), s.end(), t,
-                                   [](double v, const VelocitySample& x) { return v < x.t_s; });
-  if (hi == s.begin()) return s.front().velocity_mps;
-  if (hi == s.end()) return s.back().velocity_mps;
-  const auto lo = hi - 1;
-  const double w = (t - lo->t_s) / (hi->t_s - lo->t_s);
-  return lo->velocity_mps + w * (hi->velocity_mps - lo->velocity_mps);
+  return value_at(s, t, &VelocitySample::velocity_mps);
 }
 
 // Mean squared velocity difference (all three components) over the GNSS samples inside the
@@ -270,12 +270,6 @@ Misfit velocity_misfit(const std::vector<VelocitySample>& livo,
     ++n;
   }
   return n > 0 ? Misfit{sum / n, n} : Misfit{};
-}
-
-bool increasing(const std::vector<VelocitySample>& s) {
-  for (size_t k = 1; k < s.size(); ++k)
-    if (!(s[k].t_s > s[k - 1].t_s)) return false;
-  return true;
 }
 
 }  // namespace
