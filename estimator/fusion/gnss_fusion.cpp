@@ -71,7 +71,7 @@ const char* to_string(FusionMode mode) {
 void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("enable", enable, "tightly coupled GNSS updates (needs GNSS topics or --obs/--nav)");
   s.field("use_doppler", use_doppler, "Doppler rows");
-  s.field("use_tdcp", use_tdcp, "fixed-anchor TDCP rows");
+  s.field("use_tdcp", use_tdcp, "TDCP rows against the previous epoch (the anchor)");
   s.field("tdcp_anchor_uncertainty", tdcp_anchor_uncertainty,
           "the TDCP anchor keeps its uncertainty and correlation with the state (false: exact)");
   s.field("use_pseudorange", use_pseudorange, "pseudorange rows (absolute position, clocks)");
@@ -265,26 +265,31 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     bootstrap_status_ = "time calibration: " + offset.reason;
     return false;
   }
-  std::vector<AlignmentSample> samples;
-  std::vector<Time> sample_times;
+  // The bootstrap epochs paired with the LIVO pose at their LIVO time, and the alignment.
+  struct Aligned {
+    std::vector<std::pair<Time, AlignmentSample>> samples;  // LIVO time, sample
+    AlignmentResult alignment;
+  };
   auto align = [&](double offset_s) {
-    samples.clear();
-    sample_times.clear();
+    Aligned out;
+    std::vector<AlignmentSample> samples;
     for (const auto& b : bootstrap_) {
       const Time t_livo = b.t_gnss.add_seconds(-offset_s);
       const auto s = livo_at(t_livo);
       if (!s) continue;
-      sample_times.push_back(t_livo);
       AlignmentSample a;
       a.G_R_I = s->R;
       a.G_p_I = s->p;
       a.E_p_r = b.antenna_enu;
       a.covariance = b.covariance;
       samples.push_back(a);
+      out.samples.emplace_back(t_livo, a);
     }
-    return align_to_enu(samples, gravity_G, lever_arm_guess_, options_.alignment);
+    out.alignment = align_to_enu(samples, gravity_G, lever_arm_guess_, options_.alignment);
+    return out;
   };
-  AlignmentResult alignment = align(offset.offset_s);
+  Aligned aligned = align(offset.offset_s);
+  const AlignmentResult& alignment = aligned.alignment;
   if (!alignment.ok) {
     bootstrap_status_ = "alignment: " + alignment.reason;
     return false;
@@ -304,12 +309,10 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     const TimeOffsetEstimate by_velocity = refine_time_offset_by_velocity(
         livo_velocity, gnss_velocity, offset.offset_s, options_.time_calibration);
     if (by_velocity.ok) {
-      const AlignmentResult again = align(by_velocity.offset_s);
-      if (again.ok) {
+      Aligned again = align(by_velocity.offset_s);
+      if (again.alignment.ok) {
         offset = by_velocity;
-        alignment = again;
-      } else {
-        align(offset.offset_s);  // the samples of the alignment kept
+        aligned = std::move(again);
       }
     }
   }
@@ -319,12 +322,12 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   g.time_calibration = offset;
   g.alignment = alignment;
   g.initialized_at = now_gnss.add_seconds(-offset.offset_s);
-  for (size_t i = 0; i < samples.size(); ++i) g.bootstrap_samples.emplace_back(sample_times[i], samples[i]);
+  g.bootstrap_samples = aligned.samples;
   georeference_ = g;
   G_to_ecef_ = gnss::local_to_ecef(alignment.E_R_G, alignment.E_p_G, *enu_);
   bootstrap_status_.clear();
   // The bootstrap's samples start the refinement's set.
-  for (const auto& a : samples) refine_samples_.push_back(a);
+  for (const auto& [t, a] : aligned.samples) refine_samples_.push_back(a);
   last_refine_ = now_gnss;
   last_refine_sample_ = now_gnss;
   bootstrap_.clear();
@@ -445,11 +448,7 @@ std::vector<RowLinearization> GnssFusion::linearize_rows(
   std::vector<RowLinearization> out;
   out.reserve(rows.size());
   const esikf::ConsiderBlock* block = anchor_uncertain() ? &anchor_block_ : nullptr;
-  const Eigen::Matrix3d anchor_position_covariance =
-      block ? Eigen::Matrix3d(block->covariance.topLeftCorner<3, 3>()) : Eigen::Matrix3d::Zero();
-  for (const auto& row : rows) {
-    out.push_back(linearize_row(row, x, antenna, anchor_, block ? &anchor_position_covariance : nullptr));
-  }
+  for (const auto& row : rows) out.push_back(linearize_row(row, x, antenna, anchor_, block));
   return out;
 }
 
@@ -736,16 +735,14 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     if (pr.raim + pr.gate == 0 && pr.used >= 4) refine_samples_.push_back(*pending_sample_);
     pending_sample_.reset();
   }
-  // The posterior becomes the next epoch's fixed TDCP anchor.
+  // The posterior becomes the next epoch's TDCP anchor (its ECEF position is taken through
+  // that epoch's map, above).
   anchor_antenna_G_ = x.p + x.R * geometry.lever_arm;
-  anchor_.antenna_ecef = antenna_in_ecef(x, geometry).position;
   anchor_.clock_bias_m = x.clock_bias_m;
   if (options_.tdcp_anchor_uncertainty) anchor_block_ = anchor_block(x, P, geometry);
   anchor_satellites_ = std::move(next_anchor);
   last_update_ = x.t;
-  report.antenna_enu = G_to_ecef_.rotation.transpose() *
-                           (anchor_.antenna_ecef - G_to_ecef_.translation);
-  report.antenna_enu = to_enu(report.antenna_enu);
+  report.antenna_enu = to_enu(anchor_antenna_G_);
   report.update_ms = ms_since(t0);
   return report;
 }

@@ -52,7 +52,7 @@ esikf::ConsiderBlock anchor_block(const esikf::State& x, const esikf::Covariance
 RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
                                const gnss::AntennaKinematics& antenna,
                                const gnss::TdcpAnchor& anchor,
-                               const Eigen::Matrix3d* anchor_position_covariance) {
+                               const esikf::ConsiderBlock* anchor_block) {
   RowLinearization out;
   out.jacobian = Eigen::Matrix<double, 1, Eigen::Dynamic>::Zero(1, kColumns);
   // Position-type rows (pseudorange, TDCP) share the antenna-position chain.
@@ -76,11 +76,11 @@ RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
       out.anchor_jacobian.tail<kNumClockSystems>() = -lin.d_clock;
       out.residual = lin.residual_m;
       out.variance = lin.variance_m2;
-      if (anchor_position_covariance) {
+      if (anchor_block && anchor_block->size() == kAnchorSize) {
         const Eigen::RowVector3d lever =
             gnss::range_gradient(row.tdcp.anchor_satellite_ecef, anchor.antenna_ecef) -
             lin.d_position;
-        out.variance += lever * (*anchor_position_covariance) * lever.transpose();
+        out.variance += lever * anchor_block->covariance.topLeftCorner<3, 3>() * lever.transpose();
       }
       break;
     }
@@ -111,17 +111,14 @@ bool GnssUpdateModel::linearize(const esikf::State& x, bool /*reassociate*/,
   out.jacobian.resize(n, kColumns);
   out.columns = gnss_columns();
   const bool uncertain_anchor = anchor_block_ && anchor_block_->size() == kAnchorSize;
-  Eigen::Matrix3d anchor_position_covariance = Eigen::Matrix3d::Zero();
   if (uncertain_anchor) {
-    anchor_position_covariance = anchor_block_->covariance.topLeftCorner<3, 3>();
     out.consider_jacobian.setZero(n, kAnchorSize);
   } else {
     out.consider_jacobian.resize(0, 0);
   }
   for (int i = 0; i < n; ++i) {
     const RowLinearization lin =
-        linearize_row(rows_[static_cast<size_t>(i)], x, antenna, anchor_,
-                      uncertain_anchor ? &anchor_position_covariance : nullptr);
+        linearize_row(rows_[static_cast<size_t>(i)], x, antenna, anchor_, anchor_block_);
     out.residual[i] = lin.residual;
     out.variance[i] = lin.variance;
     out.jacobian.row(i) = lin.jacobian;

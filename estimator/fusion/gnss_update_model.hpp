@@ -58,13 +58,13 @@ struct RowLinearization {
   // d h / d anchor error (TDCP rows; zero for the others).
   Eigen::Matrix<double, 1, kAnchorSize> anchor_jacobian = Eigen::Matrix<double, 1, kAnchorSize>::Zero();
 };
-// With the anchor's position covariance a TDCP row's variance also carries the change of the
-// line of sight since the anchor (the anchor enters through the current one, see the
-// GNSS-only filter's TDCP rows for why).
+// With the anchor's uncertainty (its consider block) a TDCP row's variance also carries the
+// change of the line of sight since the anchor (the anchor enters through the current one,
+// see the GNSS-only filter's TDCP rows for why).
 RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
                                const gnss::AntennaKinematics& antenna,
                                const gnss::TdcpAnchor& anchor,
-                               const Eigen::Matrix3d* anchor_position_covariance = nullptr);
+                               const esikf::ConsiderBlock* anchor_block = nullptr);
 
 class GnssUpdateModel : public esikf::MeasurementModel {
  public:

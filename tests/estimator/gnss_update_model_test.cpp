@@ -576,7 +576,11 @@ TEST(GnssUpdateModel, TdcpAnchorEntersThroughTheCurrentLineOfSight) {
   unit[gnss::clock_index(ClockSystem::beidou)] = -1.0;
   EXPECT_TRUE(lin.anchor_jacobian.tail<kNumClockSystems>() == unit.transpose());
   const Eigen::Matrix3d Pa = Eigen::Vector3d(4.0, 1.0, 9.0).asDiagonal();
-  const RowLinearization uncertain = linearize_row(row, x, antenna, anchor, &Pa);
+  esikf::ConsiderBlock block;
+  block.covariance = Eigen::MatrixXd::Identity(kAnchorSize, kAnchorSize);
+  block.covariance.topLeftCorner<3, 3>() = Pa;
+  block.cross = Eigen::MatrixXd::Zero(idx::dim, kAnchorSize);
+  const RowLinearization uncertain = linearize_row(row, x, antenna, anchor, &block);
   EXPECT_NEAR(uncertain.variance - lin.variance, lever * Pa * lever.transpose(), 1e-12);
   EXPECT_EQ(uncertain.residual, lin.residual);
 }
@@ -598,7 +602,7 @@ TEST(GnssUpdateModel, AnUncertainAnchorLeavesTheAbsolutePositionAlone) {
   std::vector<GnssRow> rows;
   for (size_t k = 0; k < skies.size(); ++k) {
     GnssRow row = tdcp_row(s, x0, anchor);
-    row.sat = SatelliteId{GnssSystem::beidou, static_cast<int>(20 + k)};
+    row.sat = SatelliteId{GnssSystem::beidou, static_cast<std::uint8_t>(20 + k)};
     row.tdcp.sat = row.sat;
     row.tdcp.satellite_ecef = s.enu.to_ecef(skies[k]);
     row.tdcp.anchor_satellite_ecef = row.tdcp.satellite_ecef;
