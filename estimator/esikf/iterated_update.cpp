@@ -92,6 +92,41 @@ bool valid_linearization(const Linearization& lin) {
          (lin.variance.array() > 0.0).all();
 }
 
+// The update with the joint prior Pj = [P C; C^T Pc] of state and consider block and rows
+// Hj = [H G]. Pj is singular right after a block is taken (a copy of part of the state), so
+// neither its inverse (information form) nor, with many rows, the m x m innovation covariance
+// (slow: GNSS epochs have up to ~90 rows) is used, but Pj Hj^T (Hj Pj Hj^T + V)^-1 =
+// (I + Pj Hj^T V^-1 Hj)^-1 Pj Hj^T V^-1, an (n + c)-square solve. The joint posterior is then
+// (I + Pj Hj^T V^-1 Hj)^-1 Pj; its state block and cross block are kept.
+ErrorVector consider_step(const Linearization& lin, const Covariance& P,
+                          const Eigen::Matrix<double, idx::dim, Eigen::Dynamic>& C,
+                          const Eigen::MatrixXd& Pc, const ErrorVector& offset,
+                          Covariance& posterior, Eigen::Matrix<double, idx::dim, Eigen::Dynamic>& cross) {
+  const int c = static_cast<int>(Pc.rows());
+  const int n = idx::dim + c;
+  Eigen::MatrixXd Pj(n, n);
+  Pj.topLeftCorner<idx::dim, idx::dim>() = P;
+  Pj.topRightCorner(idx::dim, c) = C;
+  Pj.bottomLeftCorner(c, idx::dim) = C.transpose();
+  Pj.bottomRightCorner(c, c) = Pc;
+  Eigen::MatrixXd Hj = Eigen::MatrixXd::Zero(lin.rows(), n);
+  Hj.leftCols<idx::dim>() = dense_jacobian(lin);
+  Hj.rightCols(c) = lin.consider_jacobian;
+  const Eigen::MatrixXd HtW = Hj.transpose() * lin.variance.cwiseInverse().asDiagonal();  // n x m
+  Eigen::MatrixXd M = Pj * (HtW * Hj);
+  M.diagonal().array() += 1.0;
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(M);
+  // The consider block's prior mean is its value: offset 0 there.
+  Eigen::VectorXd offset_j = Eigen::VectorXd::Zero(n);
+  offset_j.head<idx::dim>() = offset;
+  const Eigen::VectorXd innovation = lin.residual + Hj * offset_j;
+  const Eigen::VectorXd step = -offset_j + lu.solve(Pj * (HtW * innovation));
+  const Eigen::MatrixXd joint = lu.solve(Pj);
+  posterior = joint.topLeftCorner<idx::dim, idx::dim>();
+  cross = joint.topRightCorner(idx::dim, c);
+  return step.head<idx::dim>();
+}
+
 }  // namespace
 
 UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
@@ -127,9 +162,11 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
     const Cross C_it = has_consider ? Cross(J_inv * consider->cross) : Cross();
     ErrorVector step;
     // Weak directions can only be dropped from the information, so that form is used then.
-    // Rows correlated with a consider block need the covariance form (their noise is not
-    // independent of the prior).
-    if (!sees_consider && (lin.rows() > idx::dim || lin.min_information > 0.0)) {
+    // Rows correlated with a consider block need the joint prior of state and block instead.
+    if (sees_consider) {
+      step = consider_step(lin, P_it, C_it, consider->covariance, offset, posterior_cov,
+                           posterior_cross);
+    } else if (lin.rows() > idx::dim || lin.min_information > 0.0) {
       // Information form: (P^-1 + H^T V^-1 H) d = H^T V^-1 r - P^-1 offset.
       const Covariance P_inv = P_it.ldlt().solve(Covariance::Identity());
       const Covariance A = P_inv + ne.HtVH;
@@ -140,27 +177,13 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
       if (has_consider) posterior_cross = posterior_cov * (P_inv * C_it);
     } else {
       const Eigen::MatrixXd H = dense_jacobian(lin);
-      // Joint prior of state and consider block: S = H P H^T + H C G^T + G C^T H^T + G Pc G^T
-      // + V, K = (P H^T + C G^T) S^-1.
-      Eigen::MatrixXd PHt = P_it * H.transpose();
-      Eigen::MatrixXd S = H * PHt;
-      if (sees_consider) {
-        const Eigen::MatrixXd& G = lin.consider_jacobian;
-        const Eigen::MatrixXd HCGt = H * C_it * G.transpose();
-        S += HCGt + HCGt.transpose() + G * consider->covariance * G.transpose();
-        PHt += C_it * G.transpose();
-      }
+      Eigen::MatrixXd S = H * P_it * H.transpose();
       S.diagonal() += lin.variance;
-      const Eigen::MatrixXd K =
-          PHt * S.ldlt().solve(Eigen::MatrixXd::Identity(lin.rows(), lin.rows()));
+      const Eigen::MatrixXd K = P_it * H.transpose() *
+                                S.ldlt().solve(Eigen::MatrixXd::Identity(lin.rows(), lin.rows()));
       step = -offset + K * (lin.residual + H * offset);
-      // P - K (H P + G C^T) and C - K (H C + G Pc): PHt^T is H P + G C^T.
-      posterior_cov = P_it - K * PHt.transpose();
-      if (has_consider) {
-        Eigen::MatrixXd HC = H * C_it;
-        if (sees_consider) HC += lin.consider_jacobian * consider->covariance;
-        posterior_cross = C_it - K * HC;
-      }
+      posterior_cov = (Covariance::Identity() - K * H) * P_it;
+      if (has_consider) posterior_cross = C_it - K * (H * C_it);
     }
     if (!step.allFinite()) {
       result.applied = false;
