@@ -367,7 +367,9 @@ void Estimator::propagate_to(Time t, std::vector<lidar::MotionSample>* motion) {
       m.accel_world = state_.R * so3::exp(0.5 * gyro * dt) * accel + state_.gravity;
       motion->push_back(m);
     }
+    const Eigen::Vector3d v_before = state_.v;
     esikf::propagate(state_, covariance_, last_imu_, next, noise_, tdcp_anchor());
+    imu_velocity_gain_ += state_.v - v_before;
     last_imu_ = next;
   };
   while (!imu_buffer_.empty() && imu_buffer_.front().t <= t) {
@@ -509,7 +511,7 @@ void Estimator::process_scan(const LidarScan& scan) {
   r.covariance = covariance_;
   if (gnss_) {
     gnss_->add_livo(fusion::LivoSample{state_.t, state_.R, state_.p, state_.v,
-                                       last_imu_.gyro - state_.gyro_bias});
+                                       last_imu_.gyro - state_.gyro_bias, imu_velocity_gain_});
   }
   results_.push_back(std::move(r));
 }

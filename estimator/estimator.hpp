@@ -182,6 +182,9 @@ class Estimator {
   esikf::Covariance covariance_ = esikf::Covariance::Identity();
   ImuSample last_imu_;  // the IMU sample at state_.t (interpolated at scan ends)
   bool have_last_imu_ = false;
+  // Sum of the velocity changes the IMU propagation applied (no update moves it): the GNSS
+  // time refinement's motion without GNSS in it (fusion::LivoSample::imu_velocity_gain).
+  Eigen::Vector3d imu_velocity_gain_ = Eigen::Vector3d::Zero();
   Time newest_imu_t_;
   bool have_imu_ = false;
   Time last_scan_end_;

@@ -175,7 +175,7 @@ nlohmann::json georef_json(const fusion::Georeference& g) {
       {"alignment_outliers", a.outliers},
       {"time_offset_s", g.time_offset_s},
       {"time_offset_dtw_s", g.time_calibration.dtw_offset_s},
-      {"time_offset_method", g.time_calibration.from_velocity ? "velocity" : "speed DTW"},
+      {"time_offset_method", fusion::to_string(g.time_calibration.method)},
       {"time_offset_sigma_s", g.time_calibration.sigma_s},
       {"time_offset_speed_rms_mps", g.time_calibration.rms_mps},
       {"time_offset_samples", g.time_calibration.samples},

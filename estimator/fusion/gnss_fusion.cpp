@@ -177,7 +177,10 @@ const rtk::Navigation& GnssFusion::navigation() {
 void GnssFusion::add_livo(const LivoSample& sample) {
   if (georeferenced()) {
     if (!options_.refine_time_offset) return;
-    livo_velocities_.push_back({sample.t, antenna_velocity(sample, georeference_->alignment.lever_arm)});
+    const Eigen::Vector3d lever_velocity =
+        sample.R * sample.omega.cross(georeference_->alignment.lever_arm);
+    livo_velocities_.push_back(
+        {sample.t, sample.v + lever_velocity, sample.imu_velocity_gain + lever_velocity});
     while (diff_seconds(sample.t, livo_velocities_.front().t) > options_.time_window_s + 2.0) {
       livo_velocities_.pop_front();
     }
@@ -295,25 +298,44 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     return false;
   }
   // With E_R_G known, the velocity vectors time the offset better than the speed (turns at
-  // constant speed); the bootstrap's LIVO is still pure odometry, so the fit is not pulled
-  // towards an offset already in use (as it is later, when Doppler shapes the velocity).
+  // constant speed). By default against the IMU's own velocity changes, not the odometry's
+  // velocity: while the LIO starts its velocity lags the motion (the speed DTW read 0.093 s on
+  // the UAV flight and 0.062 s on the urban drive for a true 0.12 s; the IMU's changes 0.1205
+  // and 0.127 s).
   {
+    const TimeCalibrationOptions& tc = options_.time_calibration;
+    const bool imu_only = tc.imu_high_pass_half_window_s > 0.0;
     std::vector<VelocitySample> livo_velocity, gnss_velocity;
     for (const auto& s : livo_) {
-      livo_velocity.push_back(
-          {diff_seconds(s.t, t0), alignment.E_R_G * antenna_velocity(s, alignment.lever_arm)});
+      const Eigen::Vector3d lever_velocity = s.R * s.omega.cross(alignment.lever_arm);
+      livo_velocity.push_back({diff_seconds(s.t, t0),
+                               alignment.E_R_G * ((imu_only ? s.imu_velocity_gain : s.v) + lever_velocity)});
     }
     for (const auto& b : bootstrap_) {
       if (b.has_speed) gnss_velocity.push_back({diff_seconds(b.t_gnss, t0), b.velocity_enu});
     }
-    const TimeOffsetEstimate by_velocity = refine_time_offset_by_velocity(
-        livo_velocity, gnss_velocity, offset.offset_s, options_.time_calibration);
+    if (imu_only) {
+      livo_velocity = high_pass(livo_velocity, tc.imu_high_pass_half_window_s);
+      gnss_velocity = high_pass(gnss_velocity, tc.imu_high_pass_half_window_s);
+    }
+    TimeOffsetEstimate by_velocity =
+        refine_time_offset_by_velocity(livo_velocity, gnss_velocity, offset.offset_s, tc);
+    if (imu_only) by_velocity.method = TimeOffsetEstimate::Method::imu_velocity_change;
+    bool timed = false;
     if (by_velocity.ok) {
       Aligned again = align(by_velocity.offset_s);
       if (again.alignment.ok) {
         offset = by_velocity;
         aligned = std::move(again);
+        timed = true;
       }
+    }
+    if (!first_speed_calibration_) first_speed_calibration_ = now_gnss;
+    const double waited = diff_seconds(now_gnss, *first_speed_calibration_);
+    if (!timed && waited < options_.time_calibration.wait_for_velocity_s) {
+      bootstrap_status_ = "time calibration: waiting for turns or speed changes to time the "
+                          "offset by the velocity (" + by_velocity.reason + ")";
+      return false;
     }
   }
   Georeference g;
@@ -360,13 +382,24 @@ void GnssFusion::recalibrate_time_offset() {
   if (!options_.refine_time_offset || livo_velocities_.size() < 2 || gnss_velocities_.size() < 2) return;
   const Time t0 = livo_velocities_.front().t;
   // First by the velocity vectors in ENU (the alignment is known by now): turns time the
-  // offset where speed alone cannot, at constant speed.
+  // offset where speed alone cannot, at constant speed. The fused velocity is partly the
+  // Doppler rows' own, read at the offset in use, and a fit against it is pulled toward that
+  // offset; the IMU's own velocity changes, high-passed, are not.
+  const TimeCalibrationOptions& tc = options_.time_calibration;
   std::vector<VelocitySample> livo_velocity, gnss_velocity;
   const Eigen::Matrix3d& E_R_G = georeference_->alignment.E_R_G;
-  for (const auto& s : livo_velocities_) livo_velocity.push_back({diff_seconds(s.t, t0), E_R_G * s.velocity});
+  const bool imu_only = tc.imu_high_pass_half_window_s > 0.0;
+  for (const auto& s : livo_velocities_) {
+    livo_velocity.push_back({diff_seconds(s.t, t0), E_R_G * (imu_only ? s.imu_only : s.velocity)});
+  }
   for (const auto& s : gnss_velocities_) gnss_velocity.push_back({diff_seconds(s.t, t0), s.velocity});
-  const TimeOffsetEstimate by_velocity = refine_time_offset_by_velocity(
-      livo_velocity, gnss_velocity, georeference_->time_offset_s, options_.time_calibration);
+  if (imu_only) {
+    livo_velocity = high_pass(livo_velocity, tc.imu_high_pass_half_window_s);
+    gnss_velocity = high_pass(gnss_velocity, tc.imu_high_pass_half_window_s);
+  }
+  TimeOffsetEstimate by_velocity =
+      refine_time_offset_by_velocity(livo_velocity, gnss_velocity, georeference_->time_offset_s, tc);
+  if (imu_only) by_velocity.method = TimeOffsetEstimate::Method::imu_velocity_change;
   if (by_velocity.ok) {
     georeference_->time_offset_s = by_velocity.offset_s;
     georeference_->time_calibration = by_velocity;

@@ -173,6 +173,10 @@ struct LivoSample {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   Eigen::Vector3d omega = Eigen::Vector3d::Zero();  // body rate, bias removed
+  // The velocity change the IMU propagation alone has integrated since the estimator started
+  // (G frame; no update moves it): up to a slowly varying error, the motion without any GNSS
+  // row in it, which times the GNSS after the georeference (see recalibrate_time_offset).
+  Eigen::Vector3d imu_velocity_gain = Eigen::Vector3d::Zero();
 };
 
 class GnssFusion {
@@ -297,10 +301,12 @@ class GnssFusion {
   struct TimedVelocity {
     Time t;
     Eigen::Vector3d velocity;  // LIVO: the antenna's in G; GNSS: Doppler velocity in ENU
+    Eigen::Vector3d imu_only = Eigen::Vector3d::Zero();  // LIVO: from imu_velocity_gain, in G
   };
   std::deque<TimedVelocity> livo_velocities_, gnss_velocities_;  // after the georeference
   void recalibrate_time_offset();
   std::optional<Time> last_refine_sample_, last_refine_;
+  std::optional<Time> first_speed_calibration_;  // bootstrap: the first speed DTW that held
   int refinements_ = 0;
   gnss::LocalToEcef G_to_ecef_;
 

@@ -21,6 +21,21 @@ void TimeCalibrationOptions::bind(ConfigSection& s) {
           "+- around the offset in use for the velocity refinement, s");
   s.field("max_velocity_sigma_s", max_velocity_sigma_s,
           "the velocity refinement's offset is used when its standard error is below this, s");
+  s.field("imu_high_pass_half_window_s", imu_high_pass_half_window_s,
+          "after the georeference, fit the IMU's velocity changes high-passed over +- this "
+          "(s) instead of the fused velocity; 0: the fused velocity");
+  s.field("wait_for_velocity_s", wait_for_velocity_s,
+          "bootstrap: wait this long after the first speed DTW for a velocity fit before "
+          "georeferencing on the speed DTW alone, s");
+}
+
+const char* to_string(TimeOffsetEstimate::Method method) {
+  switch (method) {
+    case TimeOffsetEstimate::Method::speed_dtw: return "speed DTW";
+    case TimeOffsetEstimate::Method::velocity: return "velocity";
+    case TimeOffsetEstimate::Method::imu_velocity_change: return "IMU velocity change";
+  }
+  return "?";
 }
 
 namespace {
@@ -279,7 +294,7 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
                                                   double initial_s,
                                                   const TimeCalibrationOptions& o) {
   TimeOffsetEstimate e;
-  e.from_velocity = true;
+  e.method = TimeOffsetEstimate::Method::velocity;
   e.dtw_offset_s = initial_s;
   if (!(o.grid_s > 0.0) || !(o.velocity_window_s > 0.0)) {
     e.reason = "invalid options: need grid_s > 0, velocity_window_s > 0";
@@ -315,6 +330,23 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
     e.ok = true;
   }
   return e;
+}
+
+std::vector<VelocitySample> high_pass(const std::vector<VelocitySample>& s, double half_window_s) {
+  std::vector<VelocitySample> out;
+  if (s.empty() || !(half_window_s > 0.0)) return out;
+  // Running sum over the samples in [t - w, t + w], two indices moving forward; `eps` keeps
+  // the window symmetric on regularly spaced stamps despite rounding.
+  const double w = half_window_s, eps = 1e-9;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  size_t begin = 0, end = 0;  // window [begin, end)
+  for (const VelocitySample& c : s) {
+    if (c.t_s - w < s.front().t_s - eps || c.t_s + w > s.back().t_s + eps) continue;
+    while (end < s.size() && s[end].t_s <= c.t_s + w + eps) sum += s[end++].velocity_mps;
+    while (s[begin].t_s < c.t_s - w - eps) sum -= s[begin++].velocity_mps;
+    out.push_back({c.t_s, c.velocity_mps - sum / static_cast<double>(end - begin)});
+  }
+  return out;
 }
 
 double speed_misfit_mps(const std::vector<SpeedSample>& livo, const std::vector<SpeedSample>& gnss,

@@ -34,6 +34,17 @@ struct TimeCalibrationOptions {
   // nothing; turns and speed changes do).
   double velocity_window_s = 0.1;
   double max_velocity_sigma_s = 0.004;
+  // After the georeference the fused velocity is partly the Doppler rows' own (read at the
+  // offset in use), so a fit against it is pulled toward that offset. The refinement then fits
+  // the IMU's own velocity changes instead, both series high-passed: minus their moving average
+  // over +- this many seconds (what the integrated accelerometer bias and attitude errors add
+  // varies slowly). 0: fit the fused velocity.
+  double imu_high_pass_half_window_s = 2.0;
+  // At the bootstrap: how long after the first speed DTW the georeference waits for the
+  // velocity fit (turns, speed changes) before it starts on the speed DTW's offset alone. A
+  // wrong offset at the georeference pairs every bootstrap fix with the pose of another
+  // instant (a UAV at 20 m/s: 0.5 m per 27 ms) and the alignment lays the map down there.
+  double wait_for_velocity_s = 30.0;
   void bind(ConfigSection& s);
 };
 
@@ -50,11 +61,15 @@ struct TimeOffsetEstimate {
   double dtw_offset_s = 0.0; // median along the DTW path (velocity: the offset it started from)
   double rms_mps = 0.0;      // speed misfit at offset_s over the matched samples
   int samples = 0;           // GNSS samples inside the LIVO span at offset_s
-  // By the velocity refinement (rms_mps is then the velocity misfit), with the standard error
-  // of offset_s from the misfit's curvature (0 for the speed DTW, which has none).
-  bool from_velocity = false;
+  // Which fit gave offset_s. By a velocity fit rms_mps is the velocity misfit, and sigma_s the
+  // standard error of offset_s from the misfit's curvature (0 for the speed DTW, which has none).
+  enum class Method { speed_dtw, velocity, imu_velocity_change };
+  Method method = Method::speed_dtw;
   double sigma_s = 0.0;
 };
+
+// For reports: "speed DTW", "velocity", "IMU velocity change".
+const char* to_string(TimeOffsetEstimate::Method method);
 
 // `livo` and `gnss` must be in increasing time. LIVO speeds are linearly interpolated.
 TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
@@ -70,6 +85,13 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
                                                   const std::vector<VelocitySample>& gnss,
                                                   double initial_s,
                                                   const TimeCalibrationOptions& options);
+
+// The series minus its centred moving average over +- half_window_s, at the samples whose
+// window lies inside the series (the others are dropped). Removes what varies slowly (an
+// integrated accelerometer bias, a constant velocity error) and keeps the turns and speed
+// changes that time the offset; commutes with a time shift, so both series may be filtered on
+// their own clocks. `s` in increasing time.
+std::vector<VelocitySample> high_pass(const std::vector<VelocitySample>& s, double half_window_s);
 
 // RMS of GNSS speed minus the interpolated LIVO speed at t - offset_s, over the GNSS samples
 // inside the LIVO span (the refinement's objective); infinity when none is inside.

@@ -163,7 +163,7 @@ TEST(TimeCalibration, VelocityTimesAConstantSpeedTurn) {
   const TimeOffsetEstimate e =
       refine_time_offset_by_velocity(livo, gnss, 0.08, TimeCalibrationOptions{});
   ASSERT_TRUE(e.ok) << e.reason;
-  EXPECT_TRUE(e.from_velocity);
+  EXPECT_EQ(e.method, TimeOffsetEstimate::Method::velocity);
   EXPECT_NEAR(e.offset_s, 0.12, 0.002);
   EXPECT_GT(e.sigma_s, 0.0);
   EXPECT_LT(e.sigma_s, 0.002);
@@ -195,6 +195,50 @@ TEST(TimeCalibration, VelocityRefusesBadInput) {
   const TimeOffsetEstimate e = refine_time_offset_by_velocity(livo, far, 0.1, TimeCalibrationOptions{});
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.reason.find("edge"), std::string::npos) << e.reason;
+}
+
+// ---- high_pass: the IMU's own velocity changes after the georeference ----
+
+TEST(TimeCalibration, HighPassRemovesAConstantAndADriftAndDropsTheEnds) {
+  std::vector<VelocitySample> s;
+  for (int k = 0; k <= 100; ++k) {
+    const double t = 0.1 * k;
+    s.push_back({t, Eigen::Vector3d(3.0, -1.0 + 0.2 * t, 0.5) + Eigen::Vector3d(0, 0, std::sin(2.0 * t))});
+  }
+  const std::vector<VelocitySample> h = high_pass(s, 1.0);
+  ASSERT_EQ(h.size(), 81u);  // 1 s dropped at each end
+  EXPECT_NEAR(h.front().t_s, 1.0, 1e-9);
+  EXPECT_NEAR(h.back().t_s, 9.0, 1e-9);
+  for (const VelocitySample& v : h) {
+    // A constant and a linear drift (an integrated bias) vanish under a centred mean.
+    EXPECT_NEAR(v.velocity_mps.x(), 0.0, 1e-9);
+    EXPECT_NEAR(v.velocity_mps.y(), 0.0, 1e-9);
+    // The oscillation stays, less its window mean: sin(2t) times the mean of cos(2u) over
+    // the 21 offsets u = -1, -0.9, ..., 1.
+    double mean_cos = 0.0;
+    for (int j = -10; j <= 10; ++j) mean_cos += std::cos(0.2 * j) / 21.0;
+    EXPECT_NEAR(v.velocity_mps.z(), std::sin(2.0 * v.t_s) * (1.0 - mean_cos), 1e-9);
+  }
+  EXPECT_TRUE(high_pass(s, 6.0).empty());  // no sample with its window inside
+  EXPECT_TRUE(high_pass({}, 1.0).empty());
+  EXPECT_TRUE(high_pass(s, 0.0).empty());
+}
+
+TEST(TimeCalibration, ImuVelocityChangeTimesTheOffsetThroughABiasDrift) {
+  // LIVO: the IMU-integrated velocity, off by a constant and a bias ramp of 0.02 m/s^2 (a
+  // 1.2 m/s drift over the minute); GNSS 0.12 s late. Straight through the fit the drift
+  // spoils it; high-passed both, the turns time the offset.
+  std::mt19937 rng(24);
+  auto livo = sample_velocity(10.0, 0.0, 60.0, 0.0, 0.005, false, rng);
+  for (auto& s : livo) s.velocity_mps += Eigen::Vector3d(1.5, -0.7, 0.2) + 0.02 * s.t_s * Eigen::Vector3d(1, 1, 0);
+  const auto gnss = sample_velocity(10.0, 0.0, 60.0, 0.12, 0.05, false, rng);
+  const TimeOffsetEstimate raw = refine_time_offset_by_velocity(livo, gnss, 0.1, TimeCalibrationOptions{});
+  EXPECT_FALSE(raw.ok && std::abs(raw.offset_s - 0.12) < 0.005);
+  const TimeOffsetEstimate e =
+      refine_time_offset_by_velocity(high_pass(livo, 2.0), high_pass(gnss, 2.0), 0.1, TimeCalibrationOptions{});
+  ASSERT_TRUE(e.ok) << e.reason;
+  EXPECT_NEAR(e.offset_s, 0.12, 0.003);
+  EXPECT_LT(std::abs(e.offset_s - 0.12), 4.0 * e.sigma_s + 1e-4);
 }
 
 TEST(TimeCalibration, OptionsBindFromYaml) {
