@@ -314,13 +314,8 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     for (const auto& b : bootstrap_) {
       if (b.has_speed) gnss_velocity.push_back({diff_seconds(b.t_gnss, t0), b.velocity_enu});
     }
-    if (imu_only) {
-      livo_velocity = high_pass(livo_velocity, tc.imu_high_pass_half_window_s);
-      gnss_velocity = high_pass(gnss_velocity, tc.imu_high_pass_half_window_s);
-    }
-    TimeOffsetEstimate by_velocity =
-        refine_time_offset_by_velocity(livo_velocity, gnss_velocity, offset.offset_s, tc);
-    if (imu_only) by_velocity.method = TimeOffsetEstimate::Method::imu_velocity_change;
+    const TimeOffsetEstimate by_velocity =
+        refine_time_offset(std::move(livo_velocity), std::move(gnss_velocity), offset.offset_s, tc);
     bool timed = false;
     if (by_velocity.ok) {
       Aligned again = align(by_velocity.offset_s);
@@ -332,7 +327,7 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     }
     if (!first_speed_calibration_) first_speed_calibration_ = now_gnss;
     const double waited = diff_seconds(now_gnss, *first_speed_calibration_);
-    if (!timed && waited < options_.time_calibration.wait_for_velocity_s) {
+    if (!timed && waited < tc.wait_for_velocity_s) {
       bootstrap_status_ = "time calibration: waiting for turns or speed changes to time the "
                           "offset by the velocity (" + by_velocity.reason + ")";
       return false;
@@ -393,13 +388,8 @@ void GnssFusion::recalibrate_time_offset() {
     livo_velocity.push_back({diff_seconds(s.t, t0), E_R_G * (imu_only ? s.imu_only : s.velocity)});
   }
   for (const auto& s : gnss_velocities_) gnss_velocity.push_back({diff_seconds(s.t, t0), s.velocity});
-  if (imu_only) {
-    livo_velocity = high_pass(livo_velocity, tc.imu_high_pass_half_window_s);
-    gnss_velocity = high_pass(gnss_velocity, tc.imu_high_pass_half_window_s);
-  }
-  TimeOffsetEstimate by_velocity =
-      refine_time_offset_by_velocity(livo_velocity, gnss_velocity, georeference_->time_offset_s, tc);
-  if (imu_only) by_velocity.method = TimeOffsetEstimate::Method::imu_velocity_change;
+  const TimeOffsetEstimate by_velocity = refine_time_offset(
+      std::move(livo_velocity), std::move(gnss_velocity), georeference_->time_offset_s, tc);
   if (by_velocity.ok) {
     georeference_->time_offset_s = by_velocity.offset_s;
     georeference_->time_calibration = by_velocity;

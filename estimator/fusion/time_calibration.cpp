@@ -22,8 +22,8 @@ void TimeCalibrationOptions::bind(ConfigSection& s) {
   s.field("max_velocity_sigma_s", max_velocity_sigma_s,
           "the velocity refinement's offset is used when its standard error is below this, s");
   s.field("imu_high_pass_half_window_s", imu_high_pass_half_window_s,
-          "after the georeference, fit the IMU's velocity changes high-passed over +- this "
-          "(s) instead of the fused velocity; 0: the fused velocity");
+          "time the GNSS by the IMU's own velocity changes, both high-passed over +- this "
+          "(s), instead of the odometry's velocity; 0: the odometry's velocity");
   s.field("wait_for_velocity_s", wait_for_velocity_s,
           "bootstrap: wait this long after the first speed DTW for a velocity fit before "
           "georeferencing on the speed DTW alone, s");
@@ -347,6 +347,16 @@ std::vector<VelocitySample> high_pass(const std::vector<VelocitySample>& s, doub
     out.push_back({c.t_s, c.velocity_mps - sum / static_cast<double>(end - begin)});
   }
   return out;
+}
+
+TimeOffsetEstimate refine_time_offset(std::vector<VelocitySample> livo,
+                                      std::vector<VelocitySample> gnss, double initial_s,
+                                      const TimeCalibrationOptions& o) {
+  const double w = o.imu_high_pass_half_window_s;
+  if (!(w > 0.0)) return refine_time_offset_by_velocity(livo, gnss, initial_s, o);
+  TimeOffsetEstimate e = refine_time_offset_by_velocity(high_pass(livo, w), high_pass(gnss, w), initial_s, o);
+  e.method = TimeOffsetEstimate::Method::imu_velocity_change;
+  return e;
 }
 
 double speed_misfit_mps(const std::vector<SpeedSample>& livo, const std::vector<SpeedSample>& gnss,

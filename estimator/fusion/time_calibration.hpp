@@ -34,11 +34,12 @@ struct TimeCalibrationOptions {
   // nothing; turns and speed changes do).
   double velocity_window_s = 0.1;
   double max_velocity_sigma_s = 0.004;
-  // After the georeference the fused velocity is partly the Doppler rows' own (read at the
-  // offset in use), so a fit against it is pulled toward that offset. The refinement then fits
-  // the IMU's own velocity changes instead, both series high-passed: minus their moving average
-  // over +- this many seconds (what the integrated accelerometer bias and attitude errors add
-  // varies slowly). 0: fit the fused velocity.
+  // The velocity fit's LIVO side: the odometry's velocity lags the motion while the LIO starts,
+  // and after the georeference it is partly the Doppler rows' own (read at the offset in use,
+  // so a fit against it is pulled toward that offset). With this > 0 the fit takes the IMU's
+  // own velocity changes instead, both series high-passed: minus their moving average over
+  // +- this many seconds (what the integrated accelerometer bias and attitude errors add varies
+  // slowly). 0: the odometry's (fused) velocity.
   double imu_high_pass_half_window_s = 2.0;
   // At the bootstrap: how long after the first speed DTW the georeference waits for the
   // velocity fit (turns, speed changes) before it starts on the speed DTW's offset alone. A
@@ -85,6 +86,13 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
                                                   const std::vector<VelocitySample>& gnss,
                                                   double initial_s,
                                                   const TimeCalibrationOptions& options);
+
+// The velocity fit as the fusion runs it: `livo` holds the IMU's own velocity changes when
+// imu_high_pass_half_window_s > 0 (both series are then high-passed first, and the method says
+// so), the odometry's velocity otherwise (refine_time_offset_by_velocity as it is).
+TimeOffsetEstimate refine_time_offset(std::vector<VelocitySample> livo,
+                                      std::vector<VelocitySample> gnss, double initial_s,
+                                      const TimeCalibrationOptions& options);
 
 // The series minus its centred moving average over +- half_window_s, at the samples whose
 // window lies inside the series (the others are dropped). Removes what varies slowly (an

@@ -232,10 +232,13 @@ TEST(TimeCalibration, ImuVelocityChangeTimesTheOffsetThroughABiasDrift) {
   auto livo = sample_velocity(10.0, 0.0, 60.0, 0.0, 0.005, false, rng);
   for (auto& s : livo) s.velocity_mps += Eigen::Vector3d(1.5, -0.7, 0.2) + 0.02 * s.t_s * Eigen::Vector3d(1, 1, 0);
   const auto gnss = sample_velocity(10.0, 0.0, 60.0, 0.12, 0.05, false, rng);
-  const TimeOffsetEstimate raw = refine_time_offset_by_velocity(livo, gnss, 0.1, TimeCalibrationOptions{});
+  TimeCalibrationOptions raw_options;
+  raw_options.imu_high_pass_half_window_s = 0.0;
+  const TimeOffsetEstimate raw = refine_time_offset(livo, gnss, 0.1, raw_options);
+  EXPECT_EQ(raw.method, TimeOffsetEstimate::Method::velocity);
   EXPECT_FALSE(raw.ok && std::abs(raw.offset_s - 0.12) < 0.005);
-  const TimeOffsetEstimate e =
-      refine_time_offset_by_velocity(high_pass(livo, 2.0), high_pass(gnss, 2.0), 0.1, TimeCalibrationOptions{});
+  const TimeOffsetEstimate e = refine_time_offset(livo, gnss, 0.1, TimeCalibrationOptions{});
+  EXPECT_EQ(e.method, TimeOffsetEstimate::Method::imu_velocity_change);
   ASSERT_TRUE(e.ok) << e.reason;
   EXPECT_NEAR(e.offset_s, 0.12, 0.003);
   EXPECT_LT(std::abs(e.offset_s - 0.12), 4.0 * e.sigma_s + 1e-4);
