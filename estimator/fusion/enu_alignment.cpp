@@ -60,6 +60,53 @@ void gauss_newton(const std::vector<AlignmentSample>& samples, const std::vector
   }
 }
 
+Eigen::Matrix3d tilt_correction_rotation(const Eigen::Vector2d& t) {
+  return so3::exp(Eigen::Vector3d(t.x(), t.y(), 0.0));
+}
+
+// After the yaw fit: a small rotation d = (east, north) about the ENU origin and a shift of
+// E_p_G, by weighted least squares on the fit's residuals r_i = E_p_r - (q_i + E_p_G) with
+// q_i the rotated antenna: r_i - (d x q_i) - dp, so dr/dd = [q_i]x (its first two columns),
+// dr/dp = -I; a prior d ~ N(0, sigma^2). Applied to `a` (E_R_G, E_p_G); two Gauss-Newton
+// steps, the model being linear to mrad.
+void estimate_tilt_correction(const std::vector<AlignmentSample>& samples,
+                              const std::vector<bool>& keep,
+                              const std::vector<Eigen::Matrix3d>& info, const Eigen::Vector3d& lever,
+                              double sigma, AlignmentResult& a) {
+  using Matrix5d = Eigen::Matrix<double, 5, 5>;
+  using Vector5d = Eigen::Matrix<double, 5, 1>;
+  const Eigen::Matrix3d base = a.E_R_G;  // Rz(yaw) tilt(gravity)
+  Eigen::Vector2d d = Eigen::Vector2d::Zero();
+  Matrix5d H = Matrix5d::Zero();
+  for (int step = 0; step < 2; ++step) {
+    H.setZero();
+    Vector5d g = Vector5d::Zero();
+    const Eigen::Matrix3d R = tilt_correction_rotation(d) * base;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      if (!keep[i]) continue;
+      const Eigen::Vector3d q = R * (samples[i].G_p_I + samples[i].G_R_I * lever);
+      const Eigen::Vector3d r = samples[i].E_p_r - (q + a.E_p_G);
+      Eigen::Matrix<double, 3, 5> J;
+      J.leftCols<2>() = hat(q).leftCols<2>();
+      J.rightCols<3>() = -Eigen::Matrix3d::Identity();
+      H.noalias() += J.transpose() * info[i] * J;
+      g.noalias() += J.transpose() * info[i] * r;
+    }
+    const double w = 1.0 / (sigma * sigma);
+    H.topLeftCorner<2, 2>() += w * Eigen::Matrix2d::Identity();
+    g.head<2>() += w * d;  // the prior's residual is d itself
+    // r(x) = r + J x to first order: the weighted least-squares step is -(J^T W J)^-1 J^T W r.
+    const Vector5d x = -H.ldlt().solve(g);
+    if (!x.allFinite()) return;
+    d += x.head<2>();
+    a.E_p_G += x.tail<3>();
+  }
+  a.tilt_correction_rad = d;
+  a.E_R_G = tilt_correction_rotation(d) * base;
+  const Matrix5d C = H.ldlt().solve(Matrix5d::Identity());
+  a.tilt_correction_sigma_rad = C.diagonal().head<2>().cwiseMax(0.0).cwiseSqrt();
+}
+
 AlignmentResult failure(std::string reason) {
   AlignmentResult r;
   r.reason = std::move(reason);
@@ -78,6 +125,13 @@ void AlignmentOptions::bind(ConfigSection& s) {
   s.field("max_iterations", max_iterations, "Gauss-Newton iterations per fit");
   s.field("outlier_sigmas", outlier_sigmas,
           "samples whose Mahalanobis residual exceeds this after a first fit are dropped");
+  s.field("tilt_sigma_rad", tilt_sigma_rad,
+          "> 0: estimate a tilt correction of the gravity's level from the positions, with "
+          "this prior sigma (rad); 0: the gravity's level as is");
+}
+
+Eigen::Matrix3d AlignmentResult::rotation_for_gravity(const Eigen::Vector3d& gravity_G) const {
+  return tilt_correction_rotation(tilt_correction_rad) * rot_z(yaw_rad) * tilt_to_enu(gravity_G);
 }
 
 Eigen::Matrix3d tilt_to_enu(const Eigen::Vector3d& gravity_G) {
@@ -235,6 +289,13 @@ AlignmentResult align_to_enu(const std::vector<AlignmentSample>& samples,
   if (result.yaw_rad <= -M_PI) result.yaw_rad += 2.0 * M_PI;
   result.E_R_G = rot_z(result.yaw_rad) * tilt;
   result.E_p_G = fit.E_p_G;
+  if (options.tilt_sigma_rad > 0.0) {
+    estimate_tilt_correction(samples, keep, info, fit.lever, options.tilt_sigma_rad, result);
+    ssr = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (keep[i]) ssr += alignment_misfit(result, samples[i]).squaredNorm();
+    }
+  }
   result.lever_arm = fit.lever;
   result.rms_m = std::sqrt(ssr / kept);
   result.samples = kept;

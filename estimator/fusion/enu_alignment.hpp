@@ -36,6 +36,13 @@ struct AlignmentOptions {
   int max_iterations = 20;
   // Samples whose residual exceeds this many sigmas after a first fit are dropped, once.
   double outlier_sigmas = 4.0;
+  // G's level is the filter's gravity, which straight flight cannot tell from an accelerometer
+  // bias: on the simulated UAV circuit it was 4 mrad off the map's level for the first 1.1 km
+  // (4 m of height at its end). > 0: after the yaw fit, a tilt correction about ENU east and
+  // north is estimated from the positions too, with this prior sigma around the gravity's
+  // level (rad); the positions decide it only over long paths (1 m over 1 km: 1 mrad).
+  // 0: the gravity's level as is.
+  double tilt_sigma_rad = 0.0;
   void bind(ConfigSection& s);
 };
 
@@ -46,6 +53,12 @@ struct AlignmentResult {
   Eigen::Vector3d E_p_G = Eigen::Vector3d::Zero();
   Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  // I_t_r
   double yaw_rad = 0.0;
+  // Small rotation about ENU east and north applied after the yaw (tilt_sigma_rad):
+  // E_R_G = Exp(tilt_correction, 0) Rz(yaw) tilt(gravity), and its sigma.
+  Eigen::Vector2d tilt_correction_rad = Eigen::Vector2d::Zero();
+  Eigen::Vector2d tilt_correction_sigma_rad = Eigen::Vector2d::Zero();
+  // E_R_G for another gravity estimate, with this alignment's yaw and tilt correction.
+  Eigen::Matrix3d rotation_for_gravity(const Eigen::Vector3d& gravity_G) const;
   // Of [yaw, E_p_G (3), lever arm (3)] from the weighted normal equations (scaled by the
   // residual's variance factor when above 1).
   Eigen::Matrix<double, 7, 7> covariance = Eigen::Matrix<double, 7, 7>::Zero();

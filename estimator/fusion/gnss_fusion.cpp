@@ -572,10 +572,8 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   // Optionally E_R_G is a yaw about the filter's *current* gravity instead of the tilt of the
   // alignment (see GnssFusionOptions::follow_gravity).
   if (options_.follow_gravity) {
-    G_to_ecef_ = gnss::local_to_ecef(
-        Eigen::AngleAxisd(g.alignment.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-            tilt_to_enu(x.gravity),
-        g.alignment.E_p_G, *enu_);
+    G_to_ecef_ = gnss::local_to_ecef(g.alignment.rotation_for_gravity(x.gravity),
+                                     g.alignment.E_p_G, *enu_);
   }
   const AntennaGeometry geometry{G_to_ecef_, g.alignment.lever_arm, gyro};
   const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);

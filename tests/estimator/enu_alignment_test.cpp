@@ -205,6 +205,70 @@ TEST(EnuAlignment, RejectsShortStraightPath) {
   EXPECT_NE(r.reason.find("15.00"), std::string::npos) << r.reason;
 }
 
+// A 1.2 km x 0.4 km circuit (the UAV's kind) whose G is 4 mrad off the level the filter's
+// gravity says: the yaw fit alone leaves that tilt (metres of height at the far end); the tilt
+// correction finds it from the positions. On a 40 m walk the prior keeps it near zero.
+std::vector<AlignmentSample> make_circuit(double length, double width, int n,
+                                          const Eigen::Matrix3d& E_R_G, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  std::vector<AlignmentSample> samples;
+  const double perimeter = 2.0 * (length + width);
+  for (int k = 0; k < n; ++k) {
+    const double d = perimeter * k / n;
+    Eigen::Vector3d p;
+    if (d < length) p << d, 0, 0;
+    else if (d < length + width) p << length, d - length, 0;
+    else if (d < 2 * length + width) p << 2 * length + width - d, width, 0;
+    else p << 0, perimeter - d, 0;
+    AlignmentSample s;
+    s.G_R_I = Eigen::Matrix3d::Identity();
+    s.G_p_I = p;
+    s.covariance = Eigen::Vector3d(0.25, 0.25, 1.0).asDiagonal();
+    s.E_p_r = E_R_G * (s.G_p_I + kLeverGuess) + kTrueEpG +
+              Eigen::Vector3d(0.5 * noise(rng), 0.5 * noise(rng), 1.0 * noise(rng));
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+TEST(EnuAlignment, TiltCorrectionFindsTheMapsLevelOverALongCircuit) {
+  const Eigen::Vector3d gravity(0, 0, -9.81);  // what the filter believes in G
+  const Eigen::Vector2d true_tilt(-0.0025, 0.004);
+  const Eigen::Matrix3d E_R_G =
+      so3::exp(Eigen::Vector3d(true_tilt.x(), true_tilt.y(), 0.0)) * rot_z(kTrueYaw);
+  const auto samples = make_circuit(1200.0, 400.0, 600, E_R_G, 7);
+  AlignmentOptions o;
+  const AlignmentResult plain = align_to_enu(samples, gravity, kLeverGuess, o);
+  ASSERT_TRUE(plain.ok) << plain.reason;
+  EXPECT_GT(so3::log(plain.E_R_G.transpose() * E_R_G).norm(), 0.004);
+  EXPECT_EQ(plain.tilt_correction_rad, Eigen::Vector2d::Zero());
+  o.tilt_sigma_rad = 0.01;
+  const AlignmentResult r = align_to_enu(samples, gravity, kLeverGuess, o);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_LT(so3::log(r.E_R_G.transpose() * E_R_G).norm(), 3e-4);
+  EXPECT_LT((r.tilt_correction_rad - true_tilt).norm(), 3e-4);
+  EXPECT_LT((r.E_p_G - kTrueEpG).norm(), 0.2);
+  // Honest sigma: the error within four of them, and they are small over 1.2 km.
+  EXPECT_LT((r.tilt_correction_rad - true_tilt).cwiseAbs().maxCoeff(),
+            4.0 * r.tilt_correction_sigma_rad.maxCoeff() + 1e-5);
+  EXPECT_LT(r.tilt_correction_sigma_rad.maxCoeff(), 2e-4);
+  EXPECT_LT(r.rms_m, plain.rms_m);
+  // The same correction for another gravity estimate: rotation_for_gravity composes it.
+  EXPECT_LT(so3::log(r.rotation_for_gravity(gravity).transpose() * r.E_R_G).norm(), 1e-12);
+}
+
+TEST(EnuAlignment, TiltCorrectionStaysWithTheGravityOnAShortWalk) {
+  const auto samples = make_walk(300, 1.0, 2.0, 0.02, 42);
+  AlignmentOptions o;
+  o.tilt_sigma_rad = 0.005;
+  const AlignmentResult r = align_to_enu(samples, tilted_gravity(), kLeverGuess, o);
+  expect_pose_recovered(r);
+  // 40 m of path with metre noise says little about a tilt: the prior's sigma stays.
+  EXPECT_GT(r.tilt_correction_sigma_rad.minCoeff(), 0.5 * o.tilt_sigma_rad);
+  EXPECT_LT(r.tilt_correction_rad.norm(), 2.0 * o.tilt_sigma_rad);
+}
+
 TEST(EnuAlignment, OptionsBindYaml) {
   const Config config = Config::from_string(
       "gnss_alignment:\n  min_samples: 10\n  estimate_lever_arm: true\n  outlier_sigmas: 5\n",
