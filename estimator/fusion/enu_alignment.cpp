@@ -131,7 +131,12 @@ void AlignmentOptions::bind(ConfigSection& s) {
 }
 
 Eigen::Matrix3d AlignmentResult::rotation_for_gravity(const Eigen::Vector3d& gravity_G) const {
-  return tilt_correction_rotation(tilt_correction_rad) * rot_z(yaw_rad) * tilt_to_enu(gravity_G);
+  // AngleAxisd for the yaw, as this was computed before the tilt correction existed: the
+  // simulator's campus corridor turns a last-digit difference into decimetres.
+  const Eigen::Matrix3d yawed =
+      Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt_to_enu(gravity_G);
+  if (tilt_correction_rad.isZero(0.0)) return yawed;
+  return tilt_correction_rotation(tilt_correction_rad) * yawed;
 }
 
 Eigen::Matrix3d tilt_to_enu(const Eigen::Vector3d& gravity_G) {
