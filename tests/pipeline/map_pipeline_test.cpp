@@ -157,6 +157,30 @@ TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
   EXPECT_GT(stats["gnss"]["measurements"]["pseudorange"]["used"].get<int>(), 100);
 }
 
+// Without a velocity fit of the time offset the bootstrap waits wait_for_velocity_s after the
+// first speed DTW, then georeferences on the speed DTW alone (and says so in georef.json).
+TEST(MapPipeline, BootstrapWaitsForTheVelocityFitBeforeTheSpeedDtwAlone) {
+  LIVGO_REQUIRE_LIO_LOG();
+  auto options = options_for(test::lio_log_dir());
+  options.estimator.gnss.enable = true;
+  const fs::path timed_out = scratch("gnss_timed");
+  ASSERT_TRUE(map_campus_log(options, timed_out).georeferenced);
+  const auto timed = nlohmann::json::parse(std::ifstream(timed_out / "georef.json"));
+  EXPECT_EQ(timed["time_offset_method"].get<std::string>(), "IMU velocity change");
+
+  options.estimator.gnss.time_calibration.max_velocity_sigma_s = 1e-9;  // never good enough
+  options.estimator.gnss.time_calibration.wait_for_velocity_s = 3.0;
+  const fs::path waited_out = scratch("gnss_waited");
+  const auto summary = map_campus_log(options, waited_out);
+  ASSERT_TRUE(summary.georeferenced) << summary.gnss_status;
+  const auto waited = nlohmann::json::parse(std::ifstream(waited_out / "georef.json"));
+  EXPECT_EQ(waited["time_offset_method"].get<std::string>(), "speed DTW");
+  const double delay = waited["initialized_at_livo_gpst_s"].get<double>() -
+                       timed["initialized_at_livo_gpst_s"].get<double>();
+  EXPECT_GT(delay, 3.0 - 0.2) << "georeferenced without waiting";
+  EXPECT_LT(delay, 3.0 + 2.5) << "waited past the next attempt (init_retry_s) after the limit";
+}
+
 // A GNSS clock 0.6 s ahead of the recorder: each epoch reaches the estimator 0.6 s after its
 // LIVO time, longer than gnss.max_latency_s (0.2 s); the LiDAR frames wait for it, so epochs
 // are fused (before, every epoch after the georeference was dropped as late).
