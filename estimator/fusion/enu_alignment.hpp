@@ -60,7 +60,8 @@ struct AlignmentResult {
   // E_R_G for another gravity estimate, with this alignment's yaw and tilt correction.
   Eigen::Matrix3d rotation_for_gravity(const Eigen::Vector3d& gravity_G) const;
   // Of [yaw, E_p_G (3), lever arm (3)] from the weighted normal equations (scaled by the
-  // residual's variance factor when above 1).
+  // residual's variance factor when above 1); of the yaw fit, before any tilt correction
+  // (whose own sigma is above; it moves E_p_G too).
   Eigen::Matrix<double, 7, 7> covariance = Eigen::Matrix<double, 7, 7>::Zero();
   double rms_m = 0.0;  // 3D residual RMS over the samples kept
   int samples = 0;     // kept

@@ -27,9 +27,13 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 size_t type_index(MeasurementType type) { return static_cast<size_t>(type); }
 
-// Speed of the antenna at `lever` on a LIVO sample: what the GNSS Doppler speed measures.
+// What the rotation adds to the velocity at `lever` on a LIVO sample (G frame).
+Eigen::Vector3d lever_arm_velocity(const LivoSample& s, const Eigen::Vector3d& lever) {
+  return s.R * s.omega.cross(lever);
+}
+// Velocity of the antenna at `lever` on a LIVO sample: what the GNSS Doppler measures.
 Eigen::Vector3d antenna_velocity(const LivoSample& s, const Eigen::Vector3d& lever) {
-  return s.v + s.R * s.omega.cross(lever);
+  return s.v + lever_arm_velocity(s, lever);
 }
 double antenna_speed(const LivoSample& s, const Eigen::Vector3d& lever) {
   return antenna_velocity(s, lever).norm();
@@ -177,10 +181,9 @@ const rtk::Navigation& GnssFusion::navigation() {
 void GnssFusion::add_livo(const LivoSample& sample) {
   if (georeferenced()) {
     if (!options_.refine_time_offset) return;
-    const Eigen::Vector3d lever_velocity =
-        sample.R * sample.omega.cross(georeference_->alignment.lever_arm);
-    livo_velocities_.push_back(
-        {sample.t, sample.v + lever_velocity, sample.imu_velocity_gain + lever_velocity});
+    const Eigen::Vector3d& lever = georeference_->alignment.lever_arm;
+    livo_velocities_.push_back({sample.t, antenna_velocity(sample, lever),
+                                sample.imu_velocity_gain + lever_arm_velocity(sample, lever)});
     while (diff_seconds(sample.t, livo_velocities_.front().t) > options_.time_window_s + 2.0) {
       livo_velocities_.pop_front();
     }
@@ -304,18 +307,18 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   // and 0.127 s).
   {
     const TimeCalibrationOptions& tc = options_.time_calibration;
-    const bool imu_only = tc.imu_high_pass_half_window_s > 0.0;
     std::vector<VelocitySample> livo_velocity, gnss_velocity;
     for (const auto& s : livo_) {
-      const Eigen::Vector3d lever_velocity = s.R * s.omega.cross(alignment.lever_arm);
-      livo_velocity.push_back({diff_seconds(s.t, t0),
-                               alignment.E_R_G * ((imu_only ? s.imu_velocity_gain : s.v) + lever_velocity)});
+      const Eigen::Vector3d v = tc.fits_imu_velocity()
+                                    ? s.imu_velocity_gain + lever_arm_velocity(s, alignment.lever_arm)
+                                    : antenna_velocity(s, alignment.lever_arm);
+      livo_velocity.push_back({diff_seconds(s.t, t0), alignment.E_R_G * v});
     }
     for (const auto& b : bootstrap_) {
       if (b.has_speed) gnss_velocity.push_back({diff_seconds(b.t_gnss, t0), b.velocity_enu});
     }
     const TimeOffsetEstimate by_velocity =
-        refine_time_offset(std::move(livo_velocity), std::move(gnss_velocity), offset.offset_s, tc);
+        refine_time_offset(livo_velocity, gnss_velocity, offset.offset_s, tc);
     bool timed = false;
     if (by_velocity.ok) {
       Aligned again = align(by_velocity.offset_s);
@@ -383,13 +386,13 @@ void GnssFusion::recalibrate_time_offset() {
   const TimeCalibrationOptions& tc = options_.time_calibration;
   std::vector<VelocitySample> livo_velocity, gnss_velocity;
   const Eigen::Matrix3d& E_R_G = georeference_->alignment.E_R_G;
-  const bool imu_only = tc.imu_high_pass_half_window_s > 0.0;
   for (const auto& s : livo_velocities_) {
-    livo_velocity.push_back({diff_seconds(s.t, t0), E_R_G * (imu_only ? s.imu_only : s.velocity)});
+    livo_velocity.push_back(
+        {diff_seconds(s.t, t0), E_R_G * (tc.fits_imu_velocity() ? s.imu_only : s.velocity)});
   }
   for (const auto& s : gnss_velocities_) gnss_velocity.push_back({diff_seconds(s.t, t0), s.velocity});
-  const TimeOffsetEstimate by_velocity = refine_time_offset(
-      std::move(livo_velocity), std::move(gnss_velocity), georeference_->time_offset_s, tc);
+  const TimeOffsetEstimate by_velocity =
+      refine_time_offset(livo_velocity, gnss_velocity, georeference_->time_offset_s, tc);
   if (by_velocity.ok) {
     georeference_->time_offset_s = by_velocity.offset_s;
     georeference_->time_calibration = by_velocity;

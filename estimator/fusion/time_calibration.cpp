@@ -349,11 +349,11 @@ std::vector<VelocitySample> high_pass(const std::vector<VelocitySample>& s, doub
   return out;
 }
 
-TimeOffsetEstimate refine_time_offset(std::vector<VelocitySample> livo,
-                                      std::vector<VelocitySample> gnss, double initial_s,
+TimeOffsetEstimate refine_time_offset(const std::vector<VelocitySample>& livo,
+                                      const std::vector<VelocitySample>& gnss, double initial_s,
                                       const TimeCalibrationOptions& o) {
+  if (!o.fits_imu_velocity()) return refine_time_offset_by_velocity(livo, gnss, initial_s, o);
   const double w = o.imu_high_pass_half_window_s;
-  if (!(w > 0.0)) return refine_time_offset_by_velocity(livo, gnss, initial_s, o);
   TimeOffsetEstimate e = refine_time_offset_by_velocity(high_pass(livo, w), high_pass(gnss, w), initial_s, o);
   e.method = TimeOffsetEstimate::Method::imu_velocity_change;
   return e;

@@ -46,6 +46,8 @@ struct TimeCalibrationOptions {
   // wrong offset at the georeference pairs every bootstrap fix with the pose of another
   // instant (a UAV at 20 m/s: 0.5 m per 27 ms) and the alignment lays the map down there.
   double wait_for_velocity_s = 30.0;
+  // Whether the velocity fit takes the IMU's own velocity changes (imu_high_pass_half_window_s).
+  bool fits_imu_velocity() const { return imu_high_pass_half_window_s > 0.0; }
   void bind(ConfigSection& s);
 };
 
@@ -88,10 +90,10 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
                                                   const TimeCalibrationOptions& options);
 
 // The velocity fit as the fusion runs it: `livo` holds the IMU's own velocity changes when
-// imu_high_pass_half_window_s > 0 (both series are then high-passed first, and the method says
+// options.fits_imu_velocity() (both series are then high-passed first, and the method says
 // so), the odometry's velocity otherwise (refine_time_offset_by_velocity as it is).
-TimeOffsetEstimate refine_time_offset(std::vector<VelocitySample> livo,
-                                      std::vector<VelocitySample> gnss, double initial_s,
+TimeOffsetEstimate refine_time_offset(const std::vector<VelocitySample>& livo,
+                                      const std::vector<VelocitySample>& gnss, double initial_s,
                                       const TimeCalibrationOptions& options);
 
 // The series minus its centred moving average over +- half_window_s, at the samples whose
