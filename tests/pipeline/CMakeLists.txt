@@ -20,3 +20,11 @@ livgo_add_test(pipeline_tests
 target_compile_definitions(pipeline_tests PRIVATE LIVGO_LIO_LOG="${LIVGO_LIO_LOG}"
                            LIVGO_OFFSET_LOG="${LIVGO_OFFSET_LOG}")
 add_dependencies(pipeline_tests livgo)
+
+# The real scan pair against PCL's registration (an independent solver); PCL's registration
+# headers only here.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io registration features filters search kdtree)
+livgo_add_test(scan_pair_crosscheck_tests
+  SOURCES scan_pair_crosscheck_test.cpp
+  DEPS livgo_pipeline ${PCL_LIBRARIES})
+target_include_directories(scan_pair_crosscheck_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

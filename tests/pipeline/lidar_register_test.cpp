@@ -42,7 +42,8 @@ TEST(LidarRegister, RealScanPairRecoversReference) {
             << r.rounds << " rounds\n";
   EXPECT_TRUE(r.converged);
   EXPECT_LT(translation_m, 0.03);
-  // The issue asks for 0.1 deg; livgo gets about 0.2 (PCL's GICP 0.66 on the same pair). The
+  // The issue asks for 0.1 deg; livgo is 0.19 from this reference, and so are PCL's solvers
+  // started at it (scan_pair_crosscheck_test.cpp checks livgo against those to 0.1 deg). The
   // bound guards the figure the README reports, not the goal.
   EXPECT_LT(rotation_deg, 0.3);
 }
