@@ -130,13 +130,16 @@ void AlignmentOptions::bind(ConfigSection& s) {
           "this prior sigma (rad); 0: the gravity's level as is");
 }
 
-Eigen::Matrix3d AlignmentResult::rotation_for_gravity(const Eigen::Vector3d& gravity_G) const {
+Eigen::Matrix3d AlignmentResult::heading_rotation() const {
   // AngleAxisd for the yaw, as this was computed before the tilt correction existed: the
   // simulator's campus corridor turns a last-digit difference into decimetres.
-  const Eigen::Matrix3d yawed =
-      Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt_to_enu(gravity_G);
-  if (tilt_correction_rad.isZero(0.0)) return yawed;
-  return tilt_correction_rotation(tilt_correction_rad) * yawed;
+  const Eigen::Matrix3d yaw = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  if (tilt_correction_rad.isZero(0.0)) return yaw;
+  return tilt_correction_rotation(tilt_correction_rad) * yaw;
+}
+
+Eigen::Matrix3d AlignmentResult::rotation_for_gravity(const Eigen::Vector3d& gravity_G) const {
+  return heading_rotation() * tilt_to_enu(gravity_G);
 }
 
 Eigen::Matrix3d tilt_to_enu(const Eigen::Vector3d& gravity_G) {

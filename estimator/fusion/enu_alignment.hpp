@@ -57,8 +57,11 @@ struct AlignmentResult {
   // E_R_G = Exp(tilt_correction, 0) Rz(yaw) tilt(gravity), and its sigma.
   Eigen::Vector2d tilt_correction_rad = Eigen::Vector2d::Zero();
   Eigen::Vector2d tilt_correction_sigma_rad = Eigen::Vector2d::Zero();
-  // E_R_G for another gravity estimate, with this alignment's yaw and tilt correction.
+  // E_R_G for another gravity estimate, with this alignment's yaw and tilt correction:
+  // heading_rotation() * tilt_to_enu(gravity_G).
   Eigen::Matrix3d rotation_for_gravity(const Eigen::Vector3d& gravity_G) const;
+  // The part of E_R_G that does not depend on the gravity: the tilt correction times Rz(yaw).
+  Eigen::Matrix3d heading_rotation() const;
   // Of [yaw, E_p_G (3), lever arm (3)] from the weighted normal equations (scaled by the
   // residual's variance factor when above 1); of the yaw fit, before any tilt correction
   // (whose own sigma is above; it moves E_p_G too).

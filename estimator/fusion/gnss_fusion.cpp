@@ -99,6 +99,9 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("clock_reseed_sigma_m", clock_reseed_sigma_m, "clock sigma after a re-seed");
   s.field("follow_gravity", follow_gravity,
           "E_R_G's tilt follows the filter's gravity instead of the alignment's");
+  s.field("observe_gravity_tilt", observe_gravity_tilt,
+          "with follow_gravity: the GNSS rows' Jacobian includes E_R_G's dependence on the "
+          "gravity (far positions correct its tilt)");
   s.field("refine_alignment", refine_alignment,
           "re-solve E_T_G and the lever arm over the run as it goes on");
   s.field("refine_every_s", refine_every_s, "seconds between refinements");
@@ -470,11 +473,16 @@ void GnssFusion::initialize_clocks(const gnss::SppSolution& spp, esikf::State& x
 
 std::vector<RowLinearization> GnssFusion::linearize_rows(
     const std::vector<GnssRow>& rows, const esikf::State& x,
-    const gnss::AntennaKinematics& antenna) const {
+    const AntennaGeometry& geometry) const {
   std::vector<RowLinearization> out;
   out.reserve(rows.size());
   const esikf::ConsiderBlock* block = anchor_uncertain() ? &anchor_block_ : nullptr;
-  for (const auto& row : rows) out.push_back(linearize_row(row, x, antenna, anchor_, block));
+  const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
+  const AntennaGravityJacobian gravity = antenna_gravity_jacobian(x, geometry, anchor_antenna_G_);
+  const AntennaGravityJacobian* gravity_columns = geometry.ecef_R_level ? &gravity : nullptr;
+  for (const auto& row : rows) {
+    out.push_back(linearize_row(row, x, antenna, anchor_, block, gravity_columns));
+  }
   return out;
 }
 
@@ -578,7 +586,10 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     G_to_ecef_ = gnss::local_to_ecef(g.alignment.rotation_for_gravity(x.gravity),
                                      g.alignment.E_p_G, *enu_);
   }
-  const AntennaGeometry geometry{G_to_ecef_, g.alignment.lever_arm, gyro};
+  AntennaGeometry geometry{G_to_ecef_, g.alignment.lever_arm, gyro, std::nullopt};
+  if (options_.follow_gravity && options_.observe_gravity_tilt) {
+    geometry.ecef_R_level = enu_->rotation_from_ecef().transpose() * g.alignment.heading_rotation();
+  }
   const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
   // The anchor's antenna through the map in use now: TDCP compares two antenna positions of
   // the state, so both must go through the same G -> ECEF. Through the previous epoch's map,
@@ -729,8 +740,8 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
 
   // Prior innovations: clock re-seeding (then the rows again: TDCP depends on the clock too)
   // and the gate.
-  std::vector<RowLinearization> prior = linearize_rows(rows, x, antenna);
-  if (reseed_clocks(rows, prior, x, P, report)) prior = linearize_rows(rows, x, antenna);
+  std::vector<RowLinearization> prior = linearize_rows(rows, x, geometry);
+  if (reseed_clocks(rows, prior, x, P, report)) prior = linearize_rows(rows, x, geometry);
   std::vector<GnssRow> accepted = gate_rows(rows, prior, P, mode, report);
 
   const bool has_code = std::any_of(accepted.begin(), accepted.end(), [](const GnssRow& r) {
@@ -740,7 +751,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     const esikf::State before = x;
     const esikf::Covariance before_cov = P;
     esikf::ConsiderBlock* block = tdcp_anchor_block();
-    GnssUpdateModel model(std::move(accepted), geometry, anchor_, block);
+    GnssUpdateModel model(std::move(accepted), geometry, anchor_, anchor_antenna_G_, block);
     const esikf::UpdateResult u = esikf::iterated_update(x, P, model, update_options, block);
     if (!esikf::is_valid(x) || !P.allFinite()) {
       x = before;

@@ -91,6 +91,14 @@ struct GnssFusionOptions {
   // (hence the map) to it. Measured (seed 1, no alignment): urban 300 s ENU 0.65/0.05 m
   // horizontal/vertical with true, 0.85/0.38 m with false; ATE 0.38 vs 0.63 m; UAV equal.
   bool follow_gravity = true;
+  // With follow_gravity: the GNSS rows' Jacobian carries E_R_G's dependence on the gravity
+  // (AntennaGeometry::ecef_R_level), so positions far from G's origin correct the gravity's
+  // tilt; false holds the map's level fixed within each update (the gravity columns zero).
+  // Off: it does what it says on the UAV flight (the antenna in use, up to 4.0 m high on the
+  // first straight, stays within 1.4 m; its vertical RMSE 1.37 -> 0.42 m) but the output does
+  // not improve (ENU 0.61 -> 0.62 m, ATE 0.44 -> 0.45 m) and urban gets worse (0.64 -> 1.00 m,
+  // ATE 0.11 -> 0.23 m: its NLOS-biased pseudoranges tilt the gravity), seed 1.
+  bool observe_gravity_tilt = false;
   double refine_every_s = 10.0;
   double refine_sample_s = 1.0;
   // The time offset too, over the last time_window_s (by the velocity vectors, else by the
@@ -266,7 +274,7 @@ class GnssFusion {
   // innovation (true when a clock moved), and the dual-mode gate (counts into the report).
   std::vector<RowLinearization> linearize_rows(const std::vector<GnssRow>& rows,
                                                const esikf::State& x,
-                                               const gnss::AntennaKinematics& antenna) const;
+                                               const AntennaGeometry& geometry) const;
   bool reseed_clocks(const std::vector<GnssRow>& rows, const std::vector<RowLinearization>& prior,
                      esikf::State& x, esikf::Covariance& P, GnssEpochReport& report) const;
   std::vector<GnssRow> gate_rows(const std::vector<GnssRow>& rows,

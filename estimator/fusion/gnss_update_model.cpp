@@ -1,5 +1,8 @@
 #include "estimator/fusion/gnss_update_model.hpp"
 
+#include "core/lie.hpp"
+#include "estimator/fusion/enu_alignment.hpp"
+
 namespace livgo::fusion {
 
 namespace idx = esikf::idx;
@@ -7,7 +10,7 @@ namespace idx = esikf::idx;
 namespace {
 // Positions of the blocks inside gnss_columns().
 constexpr int kRot = 0, kPos = 3, kVel = 6, kGyroBias = 9, kClock = 12,
-              kDrift = 12 + kNumClockSystems, kColumns = kDrift + 1;
+              kDrift = 12 + kNumClockSystems, kGravity = kDrift + 1, kColumns = kGravity + 2;
 }  // namespace
 
 const std::vector<int>& gnss_columns() {
@@ -19,15 +22,48 @@ const std::vector<int>& gnss_columns() {
     for (int i = 0; i < 3; ++i) c.push_back(idx::gyro_bias + i);
     for (int i = 0; i < kNumClockSystems; ++i) c.push_back(idx::clock + i);
     c.push_back(idx::drift);
+    for (int i = 0; i < 2; ++i) c.push_back(idx::gravity + i);
     return c;
   }();
   return columns;
 }
 
+gnss::LocalToEcef map_to_ecef(const esikf::State& x, const AntennaGeometry& geometry) {
+  if (!geometry.ecef_R_level) return geometry.G_to_ecef;
+  gnss::LocalToEcef map = geometry.G_to_ecef;
+  map.rotation = *geometry.ecef_R_level * tilt_to_enu(x.gravity);
+  return map;
+}
+
 gnss::AntennaKinematics antenna_in_ecef(const esikf::State& x, const AntennaGeometry& geometry) {
   const Eigen::Vector3d omega = geometry.gyro - x.gyro_bias;
   return gnss::to_ecef(gnss::antenna_kinematics(x.R, x.p, x.v, omega, geometry.lever_arm),
-                       geometry.G_to_ecef);
+                       map_to_ecef(x, geometry));
+}
+
+AntennaGravityJacobian antenna_gravity_jacobian(const esikf::State& x,
+                                                const AntennaGeometry& geometry,
+                                                const Eigen::Vector3d& anchor_antenna_G) {
+  AntennaGravityJacobian J;
+  if (!geometry.ecef_R_level) return J;
+  const Eigen::Matrix3d A = map_to_ecef(x, geometry).rotation;
+  const Eigen::Matrix<double, 3, 2> B = esikf::s2_basis(x.gravity);
+  const Eigen::Vector3d omega = geometry.gyro - x.gyro_bias;
+  const Eigen::Vector3d position_G = x.p + x.R * geometry.lever_arm;
+  const Eigen::Vector3d velocity_G = x.v + x.R * omega.cross(geometry.lever_arm);
+  J.position = A * hat(position_G) * B;
+  J.velocity = A * hat(velocity_G) * B;
+  J.anchor = A * hat(anchor_antenna_G) * B;
+  return J;
+}
+
+gnss::TdcpAnchor anchor_through_map(const gnss::TdcpAnchor& anchor,
+                                    const Eigen::Vector3d& anchor_antenna_G,
+                                    const esikf::State& x, const AntennaGeometry& geometry) {
+  const gnss::LocalToEcef map = map_to_ecef(x, geometry);
+  gnss::TdcpAnchor out = anchor;
+  out.antenna_ecef = map.rotation * anchor_antenna_G + map.translation;
+  return out;
 }
 
 AnchorJacobian anchor_jacobian(const esikf::State& x, const AntennaGeometry& geometry) {
@@ -52,7 +88,8 @@ esikf::ConsiderBlock anchor_block(const esikf::State& x, const esikf::Covariance
 RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
                                const gnss::AntennaKinematics& antenna,
                                const gnss::TdcpAnchor& anchor,
-                               const esikf::ConsiderBlock* anchor_block) {
+                               const esikf::ConsiderBlock* anchor_block,
+                               const AntennaGravityJacobian* gravity) {
   RowLinearization out;
   out.jacobian = Eigen::Matrix<double, 1, Eigen::Dynamic>::Zero(1, kColumns);
   // Position-type rows (pseudorange, TDCP) share the antenna-position chain.
@@ -65,6 +102,7 @@ RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
     case RowType::pseudorange: {
       const auto lin = gnss::linearize_pseudorange(row.pseudorange, antenna.position, x.clock_bias_m);
       position_row(lin.d_position, lin.d_clock);
+      if (gravity) out.jacobian.block<1, 2>(0, kGravity) = lin.d_position * gravity->position;
       out.residual = lin.residual_m;
       out.variance = lin.variance_m2;
       break;
@@ -72,6 +110,13 @@ RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
     case RowType::tdcp: {
       const auto lin = gnss::linearize_tdcp(row.tdcp, anchor, antenna.position, x.clock_bias_m);
       position_row(lin.d_position, lin.d_clock);
+      // The anchor goes through the same map, seen along its own epoch's line of sight.
+      if (gravity) {
+        out.jacobian.block<1, 2>(0, kGravity) =
+            lin.d_position * gravity->position -
+            gnss::range_gradient(row.tdcp.anchor_satellite_ecef, anchor.antenna_ecef) *
+                gravity->anchor;
+      }
       out.anchor_jacobian.head<3>() = -lin.d_position;
       out.anchor_jacobian.tail<kNumClockSystems>() = -lin.d_clock;
       out.residual = lin.residual_m;
@@ -92,6 +137,7 @@ RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
       // omega = gyro - b_g: d/d b_g = -d/d omega.
       out.jacobian.block<1, 3>(0, kGyroBias) = -lin.d_velocity * antenna.dvelocity_domega;
       out.jacobian(0, kDrift) = lin.d_drift;
+      if (gravity) out.jacobian.block<1, 2>(0, kGravity) = lin.d_velocity * gravity->velocity;
       out.residual = lin.residual_mps;
       out.variance = lin.variance_m2s2;
       break;
@@ -105,6 +151,10 @@ bool GnssUpdateModel::linearize(const esikf::State& x, bool /*reassociate*/,
                                 esikf::Linearization& out) {
   if (rows_.empty()) return false;
   const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry_);
+  const gnss::TdcpAnchor anchor =
+      geometry_.ecef_R_level ? anchor_through_map(anchor_, anchor_antenna_G_, x, geometry_) : anchor_;
+  const AntennaGravityJacobian gravity = antenna_gravity_jacobian(x, geometry_, anchor_antenna_G_);
+  const AntennaGravityJacobian* gravity_columns = geometry_.ecef_R_level ? &gravity : nullptr;
   const int n = static_cast<int>(rows_.size());
   out.residual.resize(n);
   out.variance.resize(n);
@@ -118,7 +168,8 @@ bool GnssUpdateModel::linearize(const esikf::State& x, bool /*reassociate*/,
   }
   for (int i = 0; i < n; ++i) {
     const RowLinearization lin =
-        linearize_row(rows_[static_cast<size_t>(i)], x, antenna, anchor_, anchor_block_);
+        linearize_row(rows_[static_cast<size_t>(i)], x, antenna, anchor, anchor_block_,
+                      gravity_columns);
     out.residual[i] = lin.residual;
     out.variance[i] = lin.variance;
     out.jacobian.row(i) = lin.jacobian;

@@ -14,6 +14,7 @@
 #include "core/geodesy/enu_frame.hpp"
 #include "core/lie.hpp"
 #include "estimator/esikf/state.hpp"
+#include "estimator/fusion/enu_alignment.hpp"
 #include "estimator/fusion/gnss_update_model.hpp"
 #include "estimator/gnss/measurement_models.hpp"
 #include "estimator/gnss/satellite_geometry.hpp"
@@ -188,7 +189,7 @@ double measured(const GnssRow& row) {
 
 // ---- central differences over gnss_columns() ----
 
-enum class Block { rotation, position, velocity, gyro_bias, clock, drift, other };
+enum class Block { rotation, position, velocity, gyro_bias, clock, drift, gravity, other };
 
 Block block_of(int column) {
   if (column >= idx::rot && column < idx::rot + 3) return Block::rotation;
@@ -197,6 +198,7 @@ Block block_of(int column) {
   if (column >= idx::gyro_bias && column < idx::gyro_bias + 3) return Block::gyro_bias;
   if (column >= idx::clock && column < idx::clock + kNumClockSystems) return Block::clock;
   if (column == idx::drift) return Block::drift;
+  if (column >= idx::gravity && column < idx::gravity + 2) return Block::gravity;
   return Block::other;
 }
 
@@ -212,6 +214,7 @@ double step_of(Block block, RowType type) {
     case Block::gyro_bias: return 1e-4;
     case Block::clock: return 1.0;
     case Block::drift: return 1e-3;
+    case Block::gravity: return 1e-4;
     case Block::other: break;
   }
   return 1e-4;
@@ -283,7 +286,7 @@ NumericRow numeric_row(const GnssRow& row, const State& x, const AntennaGeometry
 
 // ---- tests ----
 
-TEST(GnssUpdateModel, ColumnsAreRotationPositionVelocityGyroBiasClocksDrift) {
+TEST(GnssUpdateModel, ColumnsAreRotationPositionVelocityGyroBiasClocksDriftGravity) {
   std::vector<int> expected;
   for (int i = 0; i < 3; ++i) expected.push_back(idx::rot + i);
   for (int i = 0; i < 3; ++i) expected.push_back(idx::pos + i);
@@ -291,6 +294,7 @@ TEST(GnssUpdateModel, ColumnsAreRotationPositionVelocityGyroBiasClocksDrift) {
   for (int i = 0; i < 3; ++i) expected.push_back(idx::gyro_bias + i);
   for (int i = 0; i < kNumClockSystems; ++i) expected.push_back(idx::clock + i);
   expected.push_back(idx::drift);
+  for (int i = 0; i < 2; ++i) expected.push_back(idx::gravity + i);
   EXPECT_EQ(gnss_columns(), expected);
 }
 
@@ -330,8 +334,9 @@ void check_position_row(const GnssRow& row, const State& x, const AntennaGeometr
   for (size_t k = 0; k < columns.size(); ++k) {
     const Eigen::Index i = static_cast<Eigen::Index>(k);
     const Block block = block_of(columns[k]);
+    // A map that does not follow the gravity: no gravity columns either.
     const bool independent = block == Block::velocity || block == Block::gyro_bias ||
-                             block == Block::drift ||
+                             block == Block::drift || block == Block::gravity ||
                              (block == Block::clock && columns[k] != clock_column);
     if (independent) {
       EXPECT_EQ(lin.jacobian[i], 0.0) << "column " << columns[k] << " trial " << trial;
@@ -450,7 +455,7 @@ TEST(GnssUpdateModel, LinearizeStacksTheRowsInOrder) {
   rows.push_back(doppler_row(s, x));
   rows.push_back(tdcp_row(s, x, anchor));
   rows.push_back(pseudorange_row(s, x, s.satellite2, SatelliteId{GnssSystem::gps, 7}));
-  GnssUpdateModel model(rows, s.geometry, anchor);
+  GnssUpdateModel model(rows, s.geometry, anchor, Eigen::Vector3d::Zero());
   ASSERT_EQ(model.rows().size(), rows.size());
 
   // Stale contents of a larger linearisation are replaced.
@@ -507,11 +512,103 @@ TEST(GnssUpdateModel, LinearizeStacksTheRowsInOrder) {
   EXPECT_TRUE(again.variance == out.variance);
 }
 
+// A map whose level follows the state's gravity (GnssFusionOptions::follow_gravity with
+// observe_gravity_tilt): the model's rows against central differences of the model's own
+// residuals, the anchor re-mapped with the state. A kilometre from G's origin, where the
+// gravity's tilt moves the antenna by metres per 1e-3 rad. At a level gravity the gravity
+// columns are exact to first order; tilted by 0.02 rad the shortest-arc tilt's own yaw adds
+// up to about half the tilt times the length of the G vector the row sees (the documented
+// approximation), and nothing more.
+void check_following_map(const Eigen::Vector3d& gravity, double relative_tolerance,
+                         unsigned seed) {
+  Scene s;
+  AntennaGeometry geometry = s.geometry;
+  geometry.ecef_R_level = s.enu.rotation_from_ecef().transpose() * s.E_R_G;  // the yaw only
+  const std::vector<int>& columns = gnss_columns();
+  Draw draw(seed);
+  for (int trial = 0; trial < kTrials; ++trial) {
+    State x = random_state(draw);
+    x.p += Eigen::Vector3d(800.0, -500.0, 20.0);
+    x.gravity = gravity;
+    const gnss::LocalToEcef map = map_to_ecef(x, geometry);
+    // The map is the yaw times the gravity's tilt, and its translation the alignment's.
+    EXPECT_LT((map.rotation - geometry.ecef_R_level.value() * tilt_to_enu(gravity)).norm(), 1e-15);
+    EXPECT_EQ(map.translation, geometry.G_to_ecef.translation);
+    const Eigen::Vector3d antenna_G = x.p + x.R * kLeverArm;
+    const Eigen::Vector3d anchor_G = antenna_G - Eigen::Vector3d(0.8, -1.1, 0.3);
+    gnss::TdcpAnchor anchor = tdcp_anchor(s, x);
+    anchor.antenna_ecef = map.rotation * anchor_G + map.translation;
+    EXPECT_LT((anchor_through_map(anchor, anchor_G, x, geometry).antenna_ecef - anchor.antenna_ecef)
+                  .norm(), 1e-9);
+    const std::vector<GnssRow> rows{pseudorange_row(s, x), tdcp_row(s, x, anchor), doppler_row(s, x)};
+    GnssUpdateModel model(rows, geometry, anchor, anchor_G);
+    esikf::Linearization lin;
+    ASSERT_TRUE(model.linearize(x, true, lin));
+    const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
+    const AntennaGravityJacobian gravity_jacobian = antenna_gravity_jacobian(x, geometry, anchor_G);
+    for (size_t r = 0; r < rows.size(); ++r) {
+      const GnssRow& row = rows[r];
+      const Eigen::Index i = static_cast<Eigen::Index>(r);
+      // The Doppler model holds its line of sight: what the antenna's move along the tilt does
+      // to it is left out of the model and added to the expectation (as in the Doppler test).
+      Eigen::RowVector3d d_los = Eigen::RowVector3d::Zero();
+      if (row.type == RowType::doppler) {
+        const Eigen::Vector3d los = row.doppler.satellite_ecef - antenna.position;
+        const double rho = los.norm();
+        const Eigen::Vector3d u = los / rho;
+        d_los = -(row.doppler.satellite_velocity_ecef - antenna.velocity).transpose() *
+                (Eigen::Matrix3d::Identity() - u * u.transpose()) / rho;
+      }
+      const double magnitude = row.type == RowType::doppler ? 5e3 : 2.5e7;
+      // The yaw the shortest arc adds turns the whole G vector the row sees: the antenna's
+      // position, its displacement since the anchor, or its velocity.
+      const Eigen::Vector3d velocity_G = x.v + x.R * (kGyro - x.gyro_bias).cross(kLeverArm);
+      const double seen = row.type == RowType::pseudorange ? antenna_G.norm()
+                          : row.type == RowType::tdcp      ? (antenna_G - anchor_G).norm()
+                                                           : velocity_G.norm();
+      for (size_t k = 0; k < columns.size(); ++k) {
+        const Block block = block_of(columns[k]);
+        if (block != Block::gravity && row.type == RowType::doppler) continue;  // Doppler test
+        const double h = step_of(block, row.type);
+        ErrorVector d = ErrorVector::Zero();
+        d[columns[k]] = h;
+        esikf::Linearization plus, minus;
+        ASSERT_TRUE(model.linearize(esikf::boxplus(x, d), true, plus));
+        d[columns[k]] = -h;
+        ASSERT_TRUE(model.linearize(esikf::boxplus(x, d), true, minus));
+        const double numeric = -(plus.residual[i] - minus.residual[i]) / (2.0 * h);
+        const Eigen::Index c = static_cast<Eigen::Index>(k);
+        double expected = lin.jacobian(i, c);
+        if (block == Block::gravity) {
+          expected += d_los * gravity_jacobian.position.col(columns[k] - idx::gravity);
+        }
+        const double curvature = block == Block::gravity ? 2.0 * antenna_G.norm()
+                                 : block == Block::rotation ? 2.0 * kLeverArm.norm() : 1e-12;
+        const double tolerance = difference_tolerance(magnitude, h, curvature) +
+                                 (block == Block::gravity ? relative_tolerance * seen : 0.0);
+        EXPECT_NEAR(expected, numeric, tolerance)
+            << "row " << r << " column " << columns[k] << " trial " << trial;
+      }
+    }
+    // The gravity columns are of the size the tilt's lever says: a kilometre out, about a
+    // metre per milliradian for the position rows; only the displacement since the anchor
+    // (under two metres) for TDCP.
+    EXPECT_GT(lin.jacobian.row(0).segment<2>(12 + kNumClockSystems + 1).norm(), 100.0);
+    EXPECT_LT(lin.jacobian.row(1).segment<2>(12 + kNumClockSystems + 1).norm(), 2.0);
+  }
+}
+
+TEST(GnssUpdateModel, RowsOfAMapFollowingTheGravityMatchCentralDifferences) {
+  check_following_map(Eigen::Vector3d(0.0, 0.0, -9.81), 1e-6, 6);
+  const Eigen::Vector3d tilted = so3::exp(Eigen::Vector3d(0.015, -0.013, 0.0)) * Eigen::Vector3d(0.0, 0.0, -9.81);
+  check_following_map(tilted, 0.5 * 0.02, 7);
+}
+
 TEST(GnssUpdateModel, EmptyModelHasNothingToSay) {
   const Scene s;
   Draw draw(5);
   const State x = random_state(draw);
-  GnssUpdateModel model({}, s.geometry, tdcp_anchor(s, x));
+  GnssUpdateModel model({}, s.geometry, tdcp_anchor(s, x), Eigen::Vector3d::Zero());
   EXPECT_TRUE(model.rows().empty());
   esikf::Linearization out;
   EXPECT_FALSE(model.linearize(x, true, out));
@@ -618,7 +715,7 @@ TEST(GnssUpdateModel, AnUncertainAnchorLeavesTheAbsolutePositionAlone) {
   State x = x0;
   esikf::Covariance P = P0;
   esikf::ConsiderBlock block = anchor_block(x0, P0, s.geometry);
-  GnssUpdateModel uncertain(rows, s.geometry, anchor, &block);
+  GnssUpdateModel uncertain(rows, s.geometry, anchor, Eigen::Vector3d::Zero(), &block);
   ASSERT_TRUE(esikf::iterated_update(x, P, uncertain, esikf::IteratedUpdateOptions{}, &block).applied);
   EXPECT_LT((x.p - x0.p).norm(), 1e-6);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(P(idx::pos + k, idx::pos + k), 1.0, 1e-3) << k;
@@ -628,7 +725,7 @@ TEST(GnssUpdateModel, AnUncertainAnchorLeavesTheAbsolutePositionAlone) {
 
   State x_exact = x0;
   esikf::Covariance P_exact = P0;
-  GnssUpdateModel exact(rows, s.geometry, anchor);
+  GnssUpdateModel exact(rows, s.geometry, anchor, Eigen::Vector3d::Zero());
   ASSERT_TRUE(esikf::iterated_update(x_exact, P_exact, exact, esikf::IteratedUpdateOptions{}).applied);
   const double exact_trace = P_exact.block<3, 3>(idx::pos, idx::pos).trace();
   EXPECT_LT(exact_trace, 1e-2);  // phase noise 2e-5 m^2 times the geometry's dilution
