@@ -11,19 +11,13 @@
 #include "estimator/lidar/registration.hpp"
 #include "pipeline/point_cloud_io.hpp"
 #include "tests/cli/run_command.hpp"
+#include "tests/pipeline/matrix_file.hpp"
 #include "tests/test_data.hpp"
 
 namespace livgo {
 namespace {
 
-Eigen::Isometry3d read_matrix(const std::string& path) {
-  std::ifstream in(path);
-  Eigen::Matrix4d m;
-  for (int i = 0; i < 16; ++i) in >> m(i / 4, i % 4);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.matrix() = m;
-  return T;
-}
+using test::read_matrix;
 
 TEST(LidarRegister, RealScanPairRecoversReference) {
   LIVGO_REQUIRE_SHARED_DATA("lidar/scan_pair/source.ply");

@@ -19,6 +19,7 @@
 #include "core/lie.hpp"
 #include "estimator/lidar/registration.hpp"
 #include "pipeline/point_cloud_io.hpp"
+#include "tests/pipeline/matrix_file.hpp"
 #include "tests/test_data.hpp"
 
 namespace livgo {
@@ -27,14 +28,7 @@ namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using NormalCloud = pcl::PointCloud<pcl::PointNormal>;
 
-Eigen::Isometry3d read_matrix(const std::string& path) {
-  std::ifstream in(path);
-  Eigen::Matrix4d m;
-  for (int i = 0; i < 16; ++i) in >> m(i / 4, i % 4);
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.matrix() = m;
-  return T;
-}
+using test::read_matrix;
 
 Cloud::Ptr downsampled(const std::vector<Eigen::Vector3d>& points, float leaf_m) {
   Cloud::Ptr raw(new Cloud);
