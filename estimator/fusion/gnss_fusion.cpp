@@ -575,6 +575,9 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   report.t_livo = x.t;
   report.lambda_min = lambda_min;
   const rtk::Navigation& nav = navigation();
+  // x was propagated to this epoch with the offset in use before the refinement (which may
+  // re-time it).
+  const double offset_of_x = georeference_->time_offset_s;
   auto t0 = Clock::now();
   report.alignment_refined = refine(epoch, x);
   report.refine_ms = ms_since(t0);
@@ -638,6 +641,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
       std::max(1.0, options_.bootstrap_filter.code_correlation_time_s / dt_code);
   const double dt_anchor = last_update_ ? diff_seconds(x.t, *last_update_) : 0.0;
   const bool anchor_usable = last_update_ && dt_anchor > 0.0 &&
+                             anchor_time_offset_s_ == offset_of_x &&
                              dt_anchor <= options_.bootstrap_filter.cycle_slip.doppler_max_interval_s;
   const rtk::KlobucharParameters klobuchar = rtk::klobuchar_parameters(nav);
   auto& counts = report.counts;
@@ -777,6 +781,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
   if (options_.tdcp_anchor_uncertainty) anchor_block_ = anchor_block(x, P, geometry);
   anchor_satellites_ = std::move(next_anchor);
   last_update_ = x.t;
+  anchor_time_offset_s_ = offset_of_x;
   report.antenna_enu = to_enu(anchor_antenna_G_);
   report.update_ms = ms_since(t0);
   return report;

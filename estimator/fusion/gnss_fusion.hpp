@@ -321,6 +321,9 @@ class GnssFusion {
   // Updates.
   gnss::CycleSlipDetector slips_;
   std::optional<Time> last_update_;    // LIVO time of the previous epoch's update
+  // The GNSS time offset that placed the anchor's state: an anchor taken at another offset is
+  // a state at another instant than its epoch (20 m/s times a 1 ms change is 2 cm of TDCP).
+  double anchor_time_offset_s_ = 0.0;
   std::optional<Time> last_code_update_;
   gnss::TdcpAnchor anchor_;
   Eigen::Vector3d anchor_antenna_G_ = Eigen::Vector3d::Zero();  // anchor_'s antenna in G
