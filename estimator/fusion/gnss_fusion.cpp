@@ -478,10 +478,9 @@ std::vector<RowLinearization> GnssFusion::linearize_rows(
   out.reserve(rows.size());
   const esikf::ConsiderBlock* block = anchor_uncertain() ? &anchor_block_ : nullptr;
   const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
-  const AntennaGravityJacobian gravity = antenna_gravity_jacobian(x, geometry, anchor_antenna_G_);
-  const AntennaGravityJacobian* gravity_columns = geometry.ecef_R_level ? &gravity : nullptr;
+  const auto gravity = antenna_gravity_jacobian(x, geometry, anchor_antenna_G_);
   for (const auto& row : rows) {
-    out.push_back(linearize_row(row, x, antenna, anchor_, block, gravity_columns));
+    out.push_back(linearize_row(row, x, antenna, anchor_, block, gravity ? &*gravity : nullptr));
   }
   return out;
 }

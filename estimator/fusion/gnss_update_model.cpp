@@ -41,11 +41,10 @@ gnss::AntennaKinematics antenna_in_ecef(const esikf::State& x, const AntennaGeom
                        map_to_ecef(x, geometry));
 }
 
-AntennaGravityJacobian antenna_gravity_jacobian(const esikf::State& x,
-                                                const AntennaGeometry& geometry,
-                                                const Eigen::Vector3d& anchor_antenna_G) {
+std::optional<AntennaGravityJacobian> antenna_gravity_jacobian(
+    const esikf::State& x, const AntennaGeometry& geometry, const Eigen::Vector3d& anchor_antenna_G) {
+  if (!geometry.ecef_R_level) return std::nullopt;
   AntennaGravityJacobian J;
-  if (!geometry.ecef_R_level) return J;
   const Eigen::Matrix3d A = map_to_ecef(x, geometry).rotation;
   const Eigen::Matrix<double, 3, 2> B = esikf::s2_basis(x.gravity);
   const Eigen::Vector3d omega = geometry.gyro - x.gyro_bias;
@@ -60,6 +59,7 @@ AntennaGravityJacobian antenna_gravity_jacobian(const esikf::State& x,
 gnss::TdcpAnchor anchor_through_map(const gnss::TdcpAnchor& anchor,
                                     const Eigen::Vector3d& anchor_antenna_G,
                                     const esikf::State& x, const AntennaGeometry& geometry) {
+  if (!geometry.ecef_R_level) return anchor;
   const gnss::LocalToEcef map = map_to_ecef(x, geometry);
   gnss::TdcpAnchor out = anchor;
   out.antenna_ecef = map.rotation * anchor_antenna_G + map.translation;
@@ -151,10 +151,8 @@ bool GnssUpdateModel::linearize(const esikf::State& x, bool /*reassociate*/,
                                 esikf::Linearization& out) {
   if (rows_.empty()) return false;
   const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry_);
-  const gnss::TdcpAnchor anchor =
-      geometry_.ecef_R_level ? anchor_through_map(anchor_, anchor_antenna_G_, x, geometry_) : anchor_;
-  const AntennaGravityJacobian gravity = antenna_gravity_jacobian(x, geometry_, anchor_antenna_G_);
-  const AntennaGravityJacobian* gravity_columns = geometry_.ecef_R_level ? &gravity : nullptr;
+  const gnss::TdcpAnchor anchor = anchor_through_map(anchor_, anchor_antenna_G_, x, geometry_);
+  const auto gravity = antenna_gravity_jacobian(x, geometry_, anchor_antenna_G_);
   const int n = static_cast<int>(rows_.size());
   out.residual.resize(n);
   out.variance.resize(n);
@@ -169,7 +167,7 @@ bool GnssUpdateModel::linearize(const esikf::State& x, bool /*reassociate*/,
   for (int i = 0; i < n; ++i) {
     const RowLinearization lin =
         linearize_row(rows_[static_cast<size_t>(i)], x, antenna, anchor, anchor_block_,
-                      gravity_columns);
+                      gravity ? &*gravity : nullptr);
     out.residual[i] = lin.residual;
     out.variance[i] = lin.variance;
     out.jacobian.row(i) = lin.jacobian;

@@ -47,7 +47,7 @@ gnss::LocalToEcef map_to_ecef(const esikf::State& x, const AntennaGeometry& geom
 gnss::AntennaKinematics antenna_in_ecef(const esikf::State& x, const AntennaGeometry& geometry);
 
 // d (antenna position, velocity in ECEF) / d gravity error (S2, 2 columns) when the map follows
-// the gravity; zero otherwise. For a G-frame vector v mapped as A(g) v with
+// the gravity; nothing otherwise (the rows' gravity columns stay zero). For a G-frame vector v mapped as A(g) v with
 // A(Exp(B d) g) ~ A(g) Exp(-B d): d/dd = A hat(v) B. First order exact at a level gravity; the
 // shortest-arc tilt's yaw adds a relative error of about half the tilt (mrad here).
 struct AntennaGravityJacobian {
@@ -56,9 +56,8 @@ struct AntennaGravityJacobian {
   // Of the TDCP anchor's antenna (its G position mapped through the same map).
   Eigen::Matrix<double, 3, 2> anchor = Eigen::Matrix<double, 3, 2>::Zero();
 };
-AntennaGravityJacobian antenna_gravity_jacobian(const esikf::State& x,
-                                                const AntennaGeometry& geometry,
-                                                const Eigen::Vector3d& anchor_antenna_G);
+std::optional<AntennaGravityJacobian> antenna_gravity_jacobian(
+    const esikf::State& x, const AntennaGeometry& geometry, const Eigen::Vector3d& anchor_antenna_G);
 
 // The error-state columns every GNSS row may touch, in the Linearization's order.
 const std::vector<int>& gnss_columns();
@@ -93,8 +92,9 @@ RowLinearization linearize_row(const GnssRow& row, const esikf::State& x,
                                const esikf::ConsiderBlock* anchor_block = nullptr,
                                const AntennaGravityJacobian* gravity = nullptr);
 
-// The TDCP anchor with its ECEF antenna taken through state x's map (map_to_ecef): TDCP
-// compares two antenna positions of the state, so both go through the same G -> ECEF.
+// The TDCP anchor with its ECEF antenna taken through state x's map when that map follows the
+// gravity (TDCP compares two antenna positions of the state, so both go through the same
+// G -> ECEF); otherwise the anchor as given (its caller mapped it through the fixed map).
 gnss::TdcpAnchor anchor_through_map(const gnss::TdcpAnchor& anchor,
                                     const Eigen::Vector3d& anchor_antenna_G,
                                     const esikf::State& x, const AntennaGeometry& geometry);

@@ -545,7 +545,9 @@ void check_following_map(const Eigen::Vector3d& gravity, double relative_toleran
     esikf::Linearization lin;
     ASSERT_TRUE(model.linearize(x, true, lin));
     const gnss::AntennaKinematics antenna = antenna_in_ecef(x, geometry);
-    const AntennaGravityJacobian gravity_jacobian = antenna_gravity_jacobian(x, geometry, anchor_G);
+    const std::optional<AntennaGravityJacobian> following = antenna_gravity_jacobian(x, geometry, anchor_G);
+    ASSERT_TRUE(following.has_value());
+    const AntennaGravityJacobian& gravity_jacobian = *following;
     for (size_t r = 0; r < rows.size(); ++r) {
       const GnssRow& row = rows[r];
       const Eigen::Index i = static_cast<Eigen::Index>(r);
@@ -599,6 +601,15 @@ void check_following_map(const Eigen::Vector3d& gravity, double relative_toleran
 }
 
 TEST(GnssUpdateModel, RowsOfAMapFollowingTheGravityMatchCentralDifferences) {
+  {
+    // A fixed map: no gravity columns, and the anchor stays as its caller mapped it.
+    const Scene s;
+    Draw draw(8);
+    const State x = random_state(draw);
+    const gnss::TdcpAnchor anchor = tdcp_anchor(s, x);
+    EXPECT_FALSE(antenna_gravity_jacobian(x, s.geometry, x.p).has_value());
+    EXPECT_EQ(anchor_through_map(anchor, x.p, x, s.geometry).antenna_ecef, anchor.antenna_ecef);
+  }
   check_following_map(Eigen::Vector3d(0.0, 0.0, -9.81), 1e-6, 6);
   const Eigen::Vector3d tilted = so3::exp(Eigen::Vector3d(0.015, -0.013, 0.0)) * Eigen::Vector3d(0.0, 0.0, -9.81);
   check_following_map(tilted, 0.5 * 0.02, 7);
