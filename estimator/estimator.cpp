@@ -72,7 +72,8 @@ Estimator::Estimator(EstimatorOptions options)
                                        options_.rig.imu.gyro_bias_walk,
                                        options_.rig.imu.accel_bias_walk)),
       imu_T_lidar_(options_.rig.lidar.imu_T_lidar),
-      initializer_(options_.imu_init),
+      initializer_(options_.imu_init,
+                   esikf::ImuWhiteNoise{options_.rig.imu.gyro_noise, options_.rig.imu.accel_noise}),
       map_(std::make_unique<lidar::VoxelMap>(options_.voxel_map)),
       degeneracy_(options_.degeneracy) {
   if (options_.gnss.enable) {

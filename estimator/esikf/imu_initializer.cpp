@@ -1,6 +1,7 @@
 #include "estimator/esikf/imu_initializer.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -13,6 +14,8 @@ void ImuInitOptions::bind(ConfigSection& s) {
   s.field("static_gyro_std_radps", static_gyro_std_radps, "static when the gyro spread is below");
   s.field("static_accel_std_mps2", static_accel_std_mps2,
           "static when the accelerometer spread is below");
+  s.field("static_noise_multiple", static_noise_multiple,
+          "static also when both spreads are within this multiple of the rig's white noise");
   s.field("attitude_sigma_rad", attitude_sigma_rad, "roll/pitch prior after a static start");
   s.field("moving_attitude_sigma_rad", moving_attitude_sigma_rad,
           "roll/pitch prior after a moving start");
@@ -66,10 +69,17 @@ ImuInitResult ImuInitializer::initialise(size_t count) const {
     accel_var += (samples_[i].accel - accel_mean).squaredNorm() / n;
   }
   const double gyro_std = std::sqrt(gyro_var), accel_std = std::sqrt(accel_var);
+  // The spread white noise alone gives at rest: density x sqrt(rate) per axis, three axes.
+  const double span_s = diff_seconds(samples_[count - 1].t, samples_[0].t);
+  const double rate_hz = span_s > 0.0 ? (n - 1.0) / span_s : 0.0;
+  const double at_rest = options_.static_noise_multiple * std::sqrt(3.0 * rate_hz);
+  const double gyro_limit =
+      std::max(options_.static_gyro_std_radps, at_rest * noise_.gyro_radps_per_sqrt_hz);
+  const double accel_limit =
+      std::max(options_.static_accel_std_mps2, at_rest * noise_.accel_mps2_per_sqrt_hz);
 
   ImuInitResult r;
-  r.static_start =
-      gyro_std < options_.static_gyro_std_radps && accel_std < options_.static_accel_std_mps2;
+  r.static_start = gyro_std < gyro_limit && accel_std < accel_limit;
   State& x = r.state;
   x.t = samples_[count - 1].t;
   r.sample_at_state = samples_[count - 1];
@@ -112,7 +122,8 @@ ImuInitResult ImuInitializer::initialise(size_t count) const {
   s.precision(4);
   s << (r.static_start ? "static" : "moving") << " start over " << count
     << " IMU samples (gyro spread " << gyro_std << " rad/s, accel spread " << accel_std
-    << " m/s^2, |f| " << accel_mean.norm() << " m/s^2)";
+    << " m/s^2, |f| " << accel_mean.norm() << " m/s^2; static below " << gyro_limit << " / "
+    << accel_limit << ")";
   if (r.static_start) s << ", gyro bias " << gyro_mean.transpose();
   r.summary = s.str();
   return r;

@@ -23,6 +23,12 @@ struct ImuInitOptions {
   // Static when the gyro and accelerometer spread over the window stays below these.
   double static_gyro_std_radps = 0.02;
   double static_accel_std_mps2 = 0.05;  // a rig at rest: noise and tremor only
+  // ... or below this multiple of the spread the rig's white noise (RigImu's densities at the
+  // window's sample rate) makes at rest. The fixed limits alone sat at the noise itself for the
+  // simulator's IMU (0.002 m/s^2/sqrt(Hz) at 200 Hz spreads 0.049 m/s^2 over three axes): a
+  // still start was called static or moving by the draw, and the UAV flight of seed 2, called
+  // moving, took its gravity from an accelerating window and its odometry diverged.
+  double static_noise_multiple = 1.5;
   // One-sigma priors.
   double attitude_sigma_rad = 0.02;     // roll/pitch from a static start
   double moving_attitude_sigma_rad = 0.1;
@@ -61,9 +67,16 @@ struct ImuInitResult {
   ImuSample sample_at_state;  // the window's sample at state.t (propagation starts from it)
 };
 
+// White noise densities of the IMU (as in RigImu): what a static window's spread is made of.
+struct ImuWhiteNoise {
+  double gyro_radps_per_sqrt_hz = 0.0;
+  double accel_mps2_per_sqrt_hz = 0.0;
+};
+
 class ImuInitializer {
  public:
-  explicit ImuInitializer(ImuInitOptions options) : options_(options) {}
+  explicit ImuInitializer(ImuInitOptions options, ImuWhiteNoise noise = {})
+      : options_(options), noise_(noise) {}
   // Adds a sample; returns the initial state (at the last sample's time) once the window is
   // full. Samples with non-finite values are ignored.
   std::optional<ImuInitResult> add(const ImuSample& sample);
@@ -75,6 +88,7 @@ class ImuInitializer {
   ImuInitResult initialise(size_t count) const;
 
   ImuInitOptions options_;
+  ImuWhiteNoise noise_;
   std::vector<ImuSample> samples_;
 };
 

@@ -512,6 +512,38 @@ TEST(ImuInitializer, StaticStartFindsGravityAndGyroBias) {
   EXPECT_TRUE(result->covariance.allFinite());
 }
 
+TEST(ImuInitializer, StillWindowIsStaticAtTheRigsOwnNoise) {
+  // The simulator's accelerometer (0.002 m/s^2/sqrt(Hz) at 200 Hz) at rest spreads 0.049 m/s^2
+  // over three axes, at the fixed 0.05 m/s^2 limit, so static or not by the draw. One a little
+  // noisier (0.003: 0.073) is above it every time: told the rig's noise, the initialiser
+  // calls such a window static every time.
+  const ImuWhiteNoise noise{2.4e-4, 3e-3};
+  const double sqrt_rate = std::sqrt(200.0);
+  auto still_window = [&](unsigned seed, ImuWhiteNoise told) {
+    ImuInitializer init(ImuInitOptions{}, told);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::optional<ImuInitResult> result;
+    for (int i = 0; i < 400 && !result; ++i) {
+      ImuSample s;
+      s.t = Time::from_ns(i * 5000000LL);
+      s.gyro = Eigen::Vector3d(n(rng), n(rng), n(rng)) * noise.gyro_radps_per_sqrt_hz * sqrt_rate;
+      s.accel = Eigen::Vector3d(0, 0, 9.81) +
+                Eigen::Vector3d(n(rng), n(rng), n(rng)) * noise.accel_mps2_per_sqrt_hz * sqrt_rate;
+      result = init.add(s);
+    }
+    return result;
+  };
+  for (unsigned seed = 0; seed < 20; ++seed) {
+    const std::optional<ImuInitResult> told = still_window(seed, noise);
+    ASSERT_TRUE(told);
+    EXPECT_TRUE(told->static_start) << "seed " << seed << ": " << told->summary;
+    const std::optional<ImuInitResult> not_told = still_window(seed, ImuWhiteNoise{});
+    ASSERT_TRUE(not_told);
+    EXPECT_FALSE(not_told->static_start) << "seed " << seed << ": " << not_told->summary;
+  }
+}
+
 TEST(ImuInitializer, MovingStartIsDetectedAndWidensVelocity) {
   ImuInitializer init(ImuInitOptions{});
   std::optional<ImuInitResult> result;
