@@ -525,6 +525,21 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     js["bootstrap_epochs"] = fusion ? fusion->bootstrap_epochs() : 0;
     js["init_attempts"] = fusion ? fusion->init_attempts() : 0;
     js["alignment_refinements"] = fusion ? fusion->refinements() : 0;
+    nlohmann::json offsets = nlohmann::json::array();
+    if (fusion) {
+      for (const auto& r : fusion->time_offset_refinements()) {
+        offsets.push_back({{"t_livo_gpst_s", r.t.seconds()},
+                           {"method", fusion::to_string(r.estimate.method)},
+                           {"ok", r.estimate.ok},
+                           {"reason", r.estimate.reason},
+                           {"estimate_s", r.estimate.offset_s},
+                           {"sigma_s", r.estimate.sigma_s},
+                           {"misfit_rms_mps", r.estimate.rms_mps},
+                           {"samples", r.estimate.samples},
+                           {"in_use_s", r.offset_in_use_s}});
+      }
+    }
+    js["time_offset_refinements"] = offsets;
     js["epoch_timing"] = timing_json(summarize(gnss_ms));
     js["update_timing"] = timing_json(summarize(gnss_update_ms));
     if (georeferenced) js["georeference"] = georef_out;

@@ -24,3 +24,11 @@ gnss:
   # drive (3 s) is worse: 0.64 / 0.11 -> 0.69 / 0.14 m.
   bootstrap_filter:
     code_correlation_time_s: 1.0
+  # The time offset stays where the bootstrap's velocity fit put it (0.1205 s on the simulated
+  # flight, truth 0.12): re-fitted over the last 60 s, a window that holds one turn of a
+  # racetrack, it followed that turn's systematic misfit 30 ms away (0.150-0.157 s after the
+  # third turn on seeds 1 and 2; stats.json gnss.time_offset_refinements), and at 20 m/s that
+  # is 0.6 m along track. Seed 1: ENU 0.53 -> 0.43 m, ATE 0.31 -> 0.12 m; seed 2 1.75 / 0.83 ->
+  # 1.56 / 0.58 m (horizontal 0.80 -> 0.33 m). Ground vehicles keep it on (the urban drive's
+  # bootstrap reads 0.127 s, the refinement 0.118).
+  refine_time_offset: false

@@ -379,7 +379,7 @@ Eigen::Matrix3d GnssFusion::to_enu_rotation(const Eigen::Matrix3d& G_R) const {
 
 // ---- updates --------------------------------------------------------------------------------
 
-void GnssFusion::recalibrate_time_offset() {
+void GnssFusion::recalibrate_time_offset(Time now) {
   if (!options_.refine_time_offset || livo_velocities_.size() < 2 || gnss_velocities_.size() < 2) return;
   const Time t0 = livo_velocities_.front().t;
   // First by the velocity vectors in ENU (the alignment is known by now): turns time the
@@ -399,6 +399,7 @@ void GnssFusion::recalibrate_time_offset() {
   if (by_velocity.ok) {
     georeference_->time_offset_s = by_velocity.offset_s;
     georeference_->time_calibration = by_velocity;
+    time_offset_refinements_.push_back({now, by_velocity, georeference_->time_offset_s});
     return;
   }
   // Else the speed DTW again, as at the start.
@@ -406,13 +407,18 @@ void GnssFusion::recalibrate_time_offset() {
   for (const auto& s : livo_velocities_) livo.push_back({diff_seconds(s.t, t0), s.velocity.norm()});
   for (const auto& s : gnss_velocities_) gnss.push_back({diff_seconds(s.t, t0), s.velocity.norm()});
   const TimeOffsetEstimate e = estimate_time_offset(livo, gnss, options_.time_calibration);
-  if (!e.ok) return;
+  if (!e.ok) {
+    time_offset_refinements_.push_back({now, by_velocity, georeference_->time_offset_s});
+    return;
+  }
   // Only a clearly better fit replaces the offset in use: at near-constant speed (a UAV at
   // cruise) the misfit curve is flat and its minimum wanders with the noise.
   const double current = speed_misfit_mps(livo, gnss, georeference_->time_offset_s);
-  if (!(e.rms_mps < options_.time_refine_ratio * current)) return;
-  georeference_->time_offset_s = e.offset_s;
-  georeference_->time_calibration = e;
+  if (e.rms_mps < options_.time_refine_ratio * current) {
+    georeference_->time_offset_s = e.offset_s;
+    georeference_->time_calibration = e;
+  }
+  time_offset_refinements_.push_back({now, e, georeference_->time_offset_s});
 }
 
 bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
@@ -436,7 +442,7 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   }
   if (last_refine_ && diff_seconds(epoch.t, *last_refine_) < options_.refine_every_s) return false;
   last_refine_ = epoch.t;
-  recalibrate_time_offset();
+  recalibrate_time_offset(prior.t);
   const AlignmentResult alignment =
       align_to_enu(refine_samples_, prior.gravity, lever_arm_guess_, options_.alignment);
   if (!alignment.ok) return false;

@@ -244,6 +244,16 @@ class GnssFusion {
   int bootstrap_epochs() const { return bootstrap_epochs_; }
   int init_attempts() const { return init_attempts_; }
   int refinements() const { return refinements_; }
+  // Every re-calibration of the time offset after the georeference: the window's estimate and
+  // the offset in use after it (for stats.json; a user checks there how well it held).
+  struct TimeOffsetRefinement {
+    Time t;  // LIVO time of the epoch that triggered it
+    TimeOffsetEstimate estimate;
+    double offset_in_use_s = 0.0;
+  };
+  const std::vector<TimeOffsetRefinement>& time_offset_refinements() const {
+    return time_offset_refinements_;
+  }
 
  private:
   struct BootstrapEpoch {
@@ -312,7 +322,8 @@ class GnssFusion {
     Eigen::Vector3d imu_only = Eigen::Vector3d::Zero();  // LIVO: from imu_velocity_gain, in G
   };
   std::deque<TimedVelocity> livo_velocities_, gnss_velocities_;  // after the georeference
-  void recalibrate_time_offset();
+  void recalibrate_time_offset(Time now);
+  std::vector<TimeOffsetRefinement> time_offset_refinements_;
   std::optional<Time> last_refine_sample_, last_refine_;
   std::optional<Time> first_speed_calibration_;  // bootstrap: the first speed DTW that held
   int refinements_ = 0;

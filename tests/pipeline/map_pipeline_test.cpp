@@ -157,6 +157,31 @@ TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
   EXPECT_GT(stats["gnss"]["measurements"]["pseudorange"]["used"].get<int>(), 100);
 }
 
+// Every re-fit of the time offset after the georeference is in stats.json (gnss.
+// time_offset_refinements), and the offset kept stays within the 10 ms asked of it.
+TEST(MapPipeline, TimeOffsetRefitsAreOnRecord) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  auto options = options_for(log);
+  options.estimator.gnss.enable = true;
+  options.estimator.gnss.refine_time_offset = true;
+  options.estimator.gnss.refine_every_s = 2.0;  // the 20 s log has room for a few
+  const fs::path out = scratch("gnss_refits");
+  ASSERT_TRUE(map_campus_log(options, out).georeferenced);
+  const double truth = eval::read_log_truth(log).gnss_time_offset_s;
+  const auto georef = nlohmann::json::parse(std::ifstream(out / "georef.json"));
+  const auto stats = nlohmann::json::parse(std::ifstream(out / "stats.json"));
+  const auto& refits = stats["gnss"]["time_offset_refinements"];
+  ASSERT_TRUE(refits.is_array());
+  ASSERT_GE(refits.size(), 2u);
+  for (const auto& refit : refits) {
+    EXPECT_TRUE(refit.contains("method") && refit.contains("ok") && refit.contains("sigma_s"));
+    EXPECT_GT(refit["t_livo_gpst_s"].get<double>(), 1e9);
+    EXPECT_NEAR(refit["in_use_s"].get<double>(), truth, 0.01);
+  }
+  EXPECT_DOUBLE_EQ(refits.back()["in_use_s"].get<double>(), georef["time_offset_s"].get<double>());
+}
+
 // Without a velocity fit of the time offset the bootstrap waits wait_for_velocity_s after the
 // first speed DTW, then georeferences on the speed DTW alone (and says so in georef.json).
 TEST(MapPipeline, BootstrapWaitsForTheVelocityFitBeforeTheSpeedDtwAlone) {
