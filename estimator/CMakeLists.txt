@@ -13,7 +13,7 @@ livgo_add_library(livgo_estimator
           lidar/preprocess.cpp lidar/undistortion.cpp lidar/voxel_map.cpp
           lidar/point_to_plane.cpp lidar/degeneracy.cpp lidar/registration.cpp
           fusion/time_calibration.cpp fusion/enu_alignment.cpp fusion/gnss_update_model.cpp
-          fusion/gnss_fusion.cpp fusion/bootstrap_smoother.cpp
+          fusion/gnss_fusion.cpp fusion/bootstrap_smoother.cpp fusion/lever_arm_calibration.cpp
           estimator.cpp
   DEPS livgo_core livgo_gnss Threads::Threads)
 

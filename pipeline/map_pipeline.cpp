@@ -152,6 +152,20 @@ nlohmann::json matrix_json(const Eigen::MatrixXd& m) {
   return rows;
 }
 
+// The lever arm the Doppler velocities in turns give (reported; the updates use lever_arm_m).
+nlohmann::json lever_arm_json(const fusion::LeverArmEstimate& e) {
+  const Eigen::Vector3d sigma = e.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
+  nlohmann::json js = {{"ok", e.ok}, {"samples", e.samples}};
+  if (!e.ok) {
+    js["reason"] = e.reason.empty() ? "no velocities after the georeference" : e.reason;
+    return js;
+  }
+  js["m"] = {e.lever_arm.x(), e.lever_arm.y(), e.lever_arm.z()};
+  js["sigma_m"] = {sigma.x(), sigma.y(), sigma.z()};
+  js["residual_rms_mps"] = e.rms_mps;
+  return js;
+}
+
 nlohmann::json georef_json(const fusion::Georeference& g) {
   const auto& a = g.alignment;
   const Eigen::Matrix<double, 7, 1> sigma = a.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
@@ -180,6 +194,7 @@ nlohmann::json georef_json(const fusion::Georeference& g) {
       {"time_offset_speed_rms_mps", g.time_calibration.rms_mps},
       {"time_offset_samples", g.time_calibration.samples},
       {"initialized_at_livo_gpst_s", g.initialized_at.seconds()},
+      {"lever_arm_velocity_fit", lever_arm_json(g.lever_arm_from_velocity)},
   };
 }
 

@@ -121,6 +121,7 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.section("bootstrap_filter", bootstrap_filter);
   s.section("time_calibration", time_calibration);
   s.section("alignment", alignment);
+  s.section("lever_arm_calibration", lever_arm_calibration);
 }
 
 GnssFusion::GnssFusion(GnssFusionOptions options, Eigen::Vector3d lever_arm_guess,
@@ -130,6 +131,7 @@ GnssFusion::GnssFusion(GnssFusionOptions options, Eigen::Vector3d lever_arm_gues
       mode_threshold_(options_.mode_threshold > 0.0 ? options_.mode_threshold
                                                     : default_mode_threshold),
       navigation_(std::make_unique<rtk::Navigation>()),
+      lever_arm_calibration_(options_.lever_arm_calibration),
       slips_(options_.bootstrap_filter.cycle_slip) {
   // The filters keep a reference to the navigation set: it stays this object, reassigned.
   bootstrap_filter_ =
@@ -183,10 +185,11 @@ const rtk::Navigation& GnssFusion::navigation() {
 
 void GnssFusion::add_livo(const LivoSample& sample) {
   if (georeferenced()) {
-    if (!options_.refine_time_offset) return;
+    if (!keeps_velocities()) return;
     const Eigen::Vector3d& lever = georeference_->alignment.lever_arm;
     livo_velocities_.push_back({sample.t, antenna_velocity(sample, lever),
-                                sample.imu_velocity_gain + lever_arm_velocity(sample, lever)});
+                                sample.imu_velocity_gain + lever_arm_velocity(sample, lever),
+                                sample.imu_velocity_gain, sample.R * hat(sample.omega)});
     while (diff_seconds(sample.t, livo_velocities_.front().t) > options_.time_window_s + 2.0) {
       livo_velocities_.pop_front();
     }
@@ -421,6 +424,27 @@ void GnssFusion::recalibrate_time_offset(Time now) {
   time_offset_refinements_.push_back({now, e, georeference_->time_offset_s});
 }
 
+void GnssFusion::calibrate_lever_arm() {
+  if (livo_velocities_.size() < 2 || gnss_velocities_.size() < 2) return;
+  const Time t0 = livo_velocities_.front().t;
+  const Eigen::Matrix3d& E_R_G = georeference_->alignment.E_R_G;
+  std::vector<LeverArmLivoSample> livo;
+  livo.reserve(livo_velocities_.size());
+  for (const auto& s : livo_velocities_) {
+    livo.push_back({diff_seconds(s.t, t0), E_R_G * s.imu_gain, E_R_G * s.rate_matrix});
+  }
+  std::vector<VelocitySample> gnss;  // at their LIVO times
+  gnss.reserve(gnss_velocities_.size());
+  const double offset = georeference_->time_offset_s;
+  for (const auto& s : gnss_velocities_) gnss.push_back({diff_seconds(s.t, t0) - offset, s.velocity});
+  const double from = lever_arm_added_until_ ? diff_seconds(*lever_arm_added_until_, t0) : -1e9;
+  const double to = livo.back().t_s - options_.lever_arm_calibration.high_pass_half_window_s - 0.5;
+  if (!(to > from)) return;
+  lever_arm_calibration_.add(livo, gnss, from, to);
+  lever_arm_added_until_ = t0.add_seconds(to);
+  georeference_->lever_arm_from_velocity = lever_arm_calibration_.estimate(lever_arm_guess_);
+}
+
 bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   if (!options_.refine_alignment || !bootstrap_filter_) return false;
   // The GNSS-only filter runs at the sampling rate only: its cost (about as much as the
@@ -442,7 +466,8 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   }
   if (last_refine_ && diff_seconds(epoch.t, *last_refine_) < options_.refine_every_s) return false;
   last_refine_ = epoch.t;
-  recalibrate_time_offset(prior.t);
+  if (options_.refine_time_offset) recalibrate_time_offset(prior.t);
+  if (options_.lever_arm_calibration.enable) calibrate_lever_arm();
   const AlignmentResult alignment =
       align_to_enu(refine_samples_, prior.gravity, lever_arm_guess_, options_.alignment);
   if (!alignment.ok) return false;
@@ -607,7 +632,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
 
   // RAIM screening from the predicted antenna position (paper: "GNSS Internal Integrity").
   const gnss::SppSolution spp = gnss::solve_spp(epoch, nav, options_.spp, antenna.position);
-  if (options_.refine_time_offset && spp.valid() && spp.has_velocity) {
+  if (keeps_velocities() && spp.valid() && spp.has_velocity) {
     gnss_velocities_.push_back({epoch.t, enu_->rotation_from_ecef() * spp.velocity_ecef});
     while (diff_seconds(epoch.t, gnss_velocities_.front().t) > options_.time_window_s) {
       gnss_velocities_.pop_front();

@@ -31,6 +31,7 @@
 #include "estimator/esikf/state.hpp"
 #include "estimator/fusion/enu_alignment.hpp"
 #include "estimator/fusion/gnss_update_model.hpp"
+#include "estimator/fusion/lever_arm_calibration.hpp"
 #include "estimator/fusion/time_calibration.hpp"
 #include "estimator/gnss/gnss_filter.hpp"
 #include "estimator/gnss/spp.hpp"
@@ -131,6 +132,7 @@ struct GnssFusionOptions {
   gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
   TimeCalibrationOptions time_calibration;
   AlignmentOptions alignment;
+  LeverArmCalibrationOptions lever_arm_calibration;  // reported, not used by the updates
   void bind(ConfigSection& s);
 };
 
@@ -140,6 +142,9 @@ struct Georeference {
   double time_offset_s = 0.0;  // t_gnss - t_livo
   TimeOffsetEstimate time_calibration;
   AlignmentResult alignment;  // E_R_G, E_p_G, lever arm and their covariance
+  // The lever arm from the Doppler velocities in turns since the georeference
+  // (lever_arm_calibration.hpp): reported; the updates use alignment.lever_arm.
+  LeverArmEstimate lever_arm_from_velocity;
   Time initialized_at;        // LIVO time
   // The bootstrap's samples (GNSS-only positions with the LIVO poses), by LIVO time: the newest
   // is the fix the state is conditioned on, all of them the outputs' smoothing of the span
@@ -320,9 +325,19 @@ class GnssFusion {
     Time t;
     Eigen::Vector3d velocity;  // LIVO: the antenna's in G; GNSS: Doppler velocity in ENU
     Eigen::Vector3d imu_only = Eigen::Vector3d::Zero();  // LIVO: from imu_velocity_gain, in G
+    Eigen::Vector3d imu_gain = Eigen::Vector3d::Zero();  // LIVO: imu_velocity_gain itself
+    Eigen::Matrix3d rate_matrix = Eigen::Matrix3d::Zero();  // LIVO: G_R_I hat(omega)
   };
   std::deque<TimedVelocity> livo_velocities_, gnss_velocities_;  // after the georeference
   void recalibrate_time_offset(Time now);
+  // Adds the velocities since the last call to the lever arm's fit (a margin of its high-pass
+  // window short of the newest) and re-estimates it.
+  void calibrate_lever_arm();
+  bool keeps_velocities() const {
+    return options_.refine_time_offset || options_.lever_arm_calibration.enable;
+  }
+  LeverArmCalibration lever_arm_calibration_;
+  std::optional<Time> lever_arm_added_until_;  // LIVO time
   std::vector<TimeOffsetRefinement> time_offset_refinements_;
   std::optional<Time> last_refine_sample_, last_refine_;
   std::optional<Time> first_speed_calibration_;  // bootstrap: the first speed DTW that held

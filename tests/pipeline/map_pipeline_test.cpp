@@ -182,6 +182,34 @@ TEST(MapPipeline, TimeOffsetRefitsAreOnRecord) {
   EXPECT_DOUBLE_EQ(refits.back()["in_use_s"].get<double>(), georef["time_offset_s"].get<double>());
 }
 
+// The lever arm the Doppler velocities in the walker's turns give is in georef.json, and on
+// 20 s of the campus walk it is closer to the truth than the rig's guess (7 cm off).
+TEST(MapPipeline, LeverArmFromTheDopplerIsReported) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  auto options = options_for(log);
+  options.estimator.gnss.enable = true;
+  options.estimator.gnss.refine_every_s = 2.0;  // the fit is re-solved with the alignment
+  // The log's last 5 s follow the georeference: a shorter high-pass leaves some of them.
+  options.estimator.gnss.lever_arm_calibration.high_pass_half_window_s = 1.0;
+  const fs::path out = scratch("gnss_lever");
+  ASSERT_TRUE(map_campus_log(options, out).georeferenced);
+  const eval::LogTruth truth = eval::read_log_truth(log);
+  const auto georef = nlohmann::json::parse(std::ifstream(out / "georef.json"));
+  const auto& fit = georef["lever_arm_velocity_fit"];
+  ASSERT_TRUE(fit["ok"].get<bool>()) << fit.dump();
+  const Eigen::Vector3d lever(fit["m"][0].get<double>(), fit["m"][1].get<double>(),
+                              fit["m"][2].get<double>());
+  const Eigen::Vector3d guess = options.estimator.rig.gnss.lever_arm_guess;
+  std::cout << "campus 20 s: lever arm from the Doppler " << lever.transpose() << " (truth "
+            << truth.lever_arm.transpose() << ", guess " << guess.transpose() << ")\n";
+  EXPECT_GE(fit["samples"].get<int>(), 10);  // 13: the last seconds of the log
+  EXPECT_LT((lever - truth.lever_arm).norm(), 0.05);
+  EXPECT_LT((lever - truth.lever_arm).norm(), (guess - truth.lever_arm).norm());
+  // Reported only: the updates keep the rig's guess.
+  EXPECT_NEAR(georef["lever_arm_m"][1].get<double>(), guess.y(), 1e-12);
+}
+
 // Without a velocity fit of the time offset the bootstrap waits wait_for_velocity_s after the
 // first speed DTW, then georeferences on the speed DTW alone (and says so in georef.json).
 TEST(MapPipeline, BootstrapWaitsForTheVelocityFitBeforeTheSpeedDtwAlone) {

@@ -1,0 +1,117 @@
+#include "estimator/fusion/lever_arm_calibration.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace livgo::fusion {
+
+void LeverArmCalibrationOptions::bind(ConfigSection& s) {
+  s.field("enable", enable, "estimate the lever arm from Doppler velocities in turns (reported)");
+  s.field("high_pass_half_window_s", high_pass_half_window_s,
+          "both velocity series minus their moving average over +- this, s");
+  s.field("prior_sigma_m", prior_sigma_m, "prior around the rig's guess, m per axis");
+}
+
+namespace {
+
+// The LIVO samples minus their moving average over [t - w, t + w] (velocity and rate matrix
+// alike: the model is linear), for the samples with a full window; as high_pass() does for
+// the GNSS velocities.
+std::vector<LeverArmLivoSample> high_pass_livo(const std::vector<LeverArmLivoSample>& s, double w) {
+  std::vector<LeverArmLivoSample> out;
+  if (s.empty() || !(w > 0.0)) return out;
+  const double eps = 1e-9;
+  Eigen::Vector3d v_sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d a_sum = Eigen::Matrix3d::Zero();
+  size_t begin = 0, end = 0;
+  for (const LeverArmLivoSample& c : s) {
+    if (c.t_s - w < s.front().t_s - eps || c.t_s + w > s.back().t_s + eps) continue;
+    for (; end < s.size() && s[end].t_s <= c.t_s + w + eps; ++end) {
+      v_sum += s[end].imu_velocity_enu;
+      a_sum += s[end].rate_matrix_enu;
+    }
+    for (; s[begin].t_s < c.t_s - w - eps; ++begin) {
+      v_sum -= s[begin].imu_velocity_enu;
+      a_sum -= s[begin].rate_matrix_enu;
+    }
+    const double n = static_cast<double>(end - begin);
+    out.push_back({c.t_s, c.imu_velocity_enu - v_sum / n, c.rate_matrix_enu - a_sum / n});
+  }
+  return out;
+}
+
+bool increasing(const std::vector<LeverArmLivoSample>& s) {
+  for (size_t i = 1; i < s.size(); ++i) {
+    if (!(s[i - 1].t_s < s[i].t_s)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int LeverArmCalibration::add(const std::vector<LeverArmLivoSample>& livo,
+                             const std::vector<VelocitySample>& gnss, double from_s, double to_s) {
+  if (livo.size() < 2 || gnss.empty() || !increasing(livo)) return 0;
+  for (size_t i = 1; i < gnss.size(); ++i) {
+    if (!(gnss[i - 1].t_s < gnss[i].t_s)) return 0;
+  }
+  const double w = options_.high_pass_half_window_s;
+  const std::vector<LeverArmLivoSample> l = high_pass_livo(livo, w);
+  const std::vector<VelocitySample> g = high_pass(gnss, w);
+  if (l.size() < 2) return 0;
+  int added = 0;
+  size_t k = 0;  // l[k].t_s <= t < l[k + 1].t_s
+  for (const VelocitySample& s : g) {
+    if (!(s.t_s > from_s && s.t_s <= to_s)) continue;
+    if (s.t_s < l.front().t_s || s.t_s > l.back().t_s) continue;
+    while (k + 2 < l.size() && l[k + 1].t_s <= s.t_s) ++k;
+    const double span = l[k + 1].t_s - l[k].t_s;
+    const double a = span > 0.0 ? (s.t_s - l[k].t_s) / span : 0.0;
+    const Eigen::Vector3d v = (1.0 - a) * l[k].imu_velocity_enu + a * l[k + 1].imu_velocity_enu;
+    const Eigen::Matrix3d A = (1.0 - a) * l[k].rate_matrix_enu + a * l[k + 1].rate_matrix_enu;
+    const Eigen::Vector3d b = s.velocity_mps - v;  // = A * lever + noise
+    AtA_ += A.transpose() * A;
+    Atb_ += A.transpose() * b;
+    btb_ += b.squaredNorm();
+    ++samples_;
+    ++added;
+  }
+  return added;
+}
+
+LeverArmEstimate LeverArmCalibration::estimate(const Eigen::Vector3d& guess) const {
+  LeverArmEstimate e;
+  e.samples = samples_;
+  e.lever_arm = guess;
+  if (samples_ < 10) {
+    e.reason = "fewer than 10 GNSS velocities with a full high-pass window";
+    return e;
+  }
+  // Residual variance per component from a fit without the prior (what the data say), then
+  // the prior's information in the same units.
+  // A direction no turn observed has no information: a whisker of regularisation keeps the
+  // free fit defined there without moving the observed directions.
+  const Eigen::Matrix3d regularised = AtA_ + 1e-9 * (AtA_.trace() + 1.0) * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d free = regularised.ldlt().solve(Atb_);
+  const double free_ss = btb_ - 2.0 * free.dot(Atb_) + free.dot(AtA_ * free);
+  double variance = std::max(free_ss, 0.0) / std::max(1, 3 * samples_ - 3);
+  variance = std::max(variance, 1e-8);  // (0.1 mm/s)^2: a noiseless fixture stays solvable
+  const double prior_info = 1.0 / (options_.prior_sigma_m * options_.prior_sigma_m);
+  const Eigen::Matrix3d information = AtA_ / variance + prior_info * Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d rhs = Atb_ / variance + prior_info * guess;
+  const Eigen::LDLT<Eigen::Matrix3d> solver(information);
+  if (solver.info() != Eigen::Success) {
+    e.reason = "normal equations not solvable";
+    return e;
+  }
+  e.lever_arm = solver.solve(rhs);
+  e.covariance = solver.solve(Eigen::Matrix3d::Identity());
+  const double ss = btb_ - 2.0 * e.lever_arm.dot(Atb_) + e.lever_arm.dot(AtA_ * e.lever_arm);
+  e.rms_mps = std::sqrt(std::max(ss, 0.0) / (3.0 * samples_));
+  e.ok = e.lever_arm.allFinite() && e.covariance.allFinite();
+  if (!e.ok) e.reason = "non-finite solution";
+  return e;
+}
+
+}  // namespace livgo::fusion

@@ -1,0 +1,106 @@
+// The lever arm from Doppler velocities against the IMU's own velocity changes
+// (LeverArmCalibration): a body that yaws and rolls while it moves, its IMU velocity drifting
+// slowly, GNSS velocities of an antenna 0.5 m away with Doppler-grade noise.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+#include "core/lie.hpp"
+#include "estimator/fusion/lever_arm_calibration.hpp"
+
+namespace livgo::fusion {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Motion {
+  std::vector<LeverArmLivoSample> livo;  // 10 Hz
+  std::vector<VelocitySample> gnss;      // 10 Hz, 50 ms after the LIVO samples
+};
+
+// Body rate (rad/s) at t: always yawing back and forth (turns of 6 s); rolling too when `roll`.
+Eigen::Vector3d body_rate(double t, bool roll) {
+  return Eigen::Vector3d(roll ? 0.4 * std::sin(0.9 * t) : 0.0, 0.0, 0.3 * std::sin(2.0 * kPi * t / 12.0));
+}
+
+Motion simulate(const Eigen::Vector3d& lever, bool roll, double noise_mps, std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Motion m;
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  const double dt = 0.001;
+  for (int k = 0; k <= 60000; ++k) {  // 60 s
+    const double t = k * dt;
+    const Eigen::Vector3d w = body_rate(t, roll);
+    const Eigen::Vector3d v(10.0 + std::sin(0.3 * t), 2.0 * std::cos(0.2 * t), 0.1 * std::sin(t));
+    if (k % 100 == 0) {
+      // The IMU's integrated velocity drifts (accelerometer bias and tilt), slowly.
+      const Eigen::Vector3d drift(0.01 * t, -0.004 * t, 1e-4 * t * t);
+      m.livo.push_back({t, v + drift, R * hat(w)});
+    }
+    if (k % 100 == 50) {
+      const Eigen::Vector3d noise = noise_mps * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      m.gnss.push_back({t, v + R * w.cross(lever) + noise});
+    }
+    R = R * so3::exp(w * dt);
+  }
+  return m;
+}
+
+TEST(LeverArmCalibration, RecoversTheArmFromTurnsAndRolls) {
+  std::mt19937 rng(31);
+  const Eigen::Vector3d truth(0.1, 0.05, 0.35);
+  const Motion m = simulate(truth, true, 0.02, rng);
+  LeverArmCalibration c(LeverArmCalibrationOptions{});
+  // In pieces, as the fusion adds them every few seconds: the same as all at once.
+  int added = 0;
+  for (double from = 0.0; from < 60.0; from += 10.0) added += c.add(m.livo, m.gnss, from, from + 10.0);
+  EXPECT_GE(added, 490);  // 60 s less the 5 s high-pass margins
+  const Eigen::Vector3d guess(0.1, 0.1, 0.4);  // the simulator's rounded guess
+  const LeverArmEstimate e = c.estimate(guess);
+  ASSERT_TRUE(e.ok) << e.reason;
+  EXPECT_EQ(e.samples, added);
+  std::cout << "lever arm " << e.lever_arm.transpose() << " sigma "
+            << e.covariance.diagonal().cwiseSqrt().transpose() << "\n";
+  EXPECT_LT((e.lever_arm - truth).norm(), 0.01) << e.lever_arm.transpose();
+  for (int i = 0; i < 3; ++i) {
+    const double sigma = std::sqrt(e.covariance(i, i));
+    EXPECT_LT(sigma, 0.01);
+    EXPECT_LT(std::abs(e.lever_arm[i] - truth[i]), 4.0 * sigma + 1e-3) << "axis " << i;
+  }
+  EXPECT_NEAR(e.rms_mps, 0.02, 0.01);
+}
+
+TEST(LeverArmCalibration, AnAxisNoTurnObservesStaysAtTheGuess) {
+  // Yaw only (a car on flat ground): the vertical arm makes no velocity, so it keeps the
+  // rig's guess and a sigma near the prior's; the horizontal arm is found.
+  std::mt19937 rng(32);
+  const Eigen::Vector3d truth(-0.5, 0.0, 0.45);
+  const Motion m = simulate(truth, false, 0.02, rng);
+  LeverArmCalibration c(LeverArmCalibrationOptions{});
+  c.add(m.livo, m.gnss, -1.0, 61.0);
+  const Eigen::Vector3d guess(-0.4, 0.1, 0.5);
+  const LeverArmEstimate e = c.estimate(guess);
+  ASSERT_TRUE(e.ok) << e.reason;
+  EXPECT_LT((e.lever_arm.head<2>() - truth.head<2>()).norm(), 0.01) << e.lever_arm.transpose();
+  EXPECT_NEAR(e.lever_arm.z(), guess.z(), 1e-3);
+  EXPECT_GT(std::sqrt(e.covariance(2, 2)), 0.09);  // the prior's 0.1
+}
+
+TEST(LeverArmCalibration, RefusesTooLittleOrDisorderedInput) {
+  std::mt19937 rng(33);
+  Motion m = simulate(Eigen::Vector3d(0, 0, 0.3), true, 0.02, rng);
+  LeverArmCalibration c(LeverArmCalibrationOptions{});
+  EXPECT_EQ(c.add({}, m.gnss, 0.0, 60.0), 0);
+  EXPECT_EQ(c.add(m.livo, {}, 0.0, 60.0), 0);
+  std::swap(m.gnss[10], m.gnss[11]);
+  EXPECT_EQ(c.add(m.livo, m.gnss, 0.0, 60.0), 0);
+  const LeverArmEstimate e = c.estimate(Eigen::Vector3d(0, 0, 0.3));
+  EXPECT_FALSE(e.ok);
+  EXPECT_FALSE(e.reason.empty());
+  EXPECT_EQ(e.lever_arm, Eigen::Vector3d(0, 0, 0.3));  // the guess, untouched
+}
+
+}  // namespace
+}  // namespace livgo::fusion
