@@ -163,6 +163,8 @@ nlohmann::json lever_arm_json(const fusion::LeverArmEstimate& e) {
   js["m"] = {e.lever_arm.x(), e.lever_arm.y(), e.lever_arm.z()};
   js["sigma_m"] = {sigma.x(), sigma.y(), sigma.z()};
   js["residual_rms_mps"] = e.rms_mps;
+  js["time_offset_residual_s"] = e.time_offset_residual_s;  // fitted alongside
+  js["time_offset_residual_sigma_s"] = e.time_offset_residual_sigma_s;
   return js;
 }
 

@@ -11,6 +11,8 @@ void LeverArmCalibrationOptions::bind(ConfigSection& s) {
   s.field("high_pass_half_window_s", high_pass_half_window_s,
           "both velocity series minus their moving average over +- this, s");
   s.field("prior_sigma_m", prior_sigma_m, "prior around the rig's guess, m per axis");
+  s.field("time_offset_sigma_s", time_offset_sigma_s,
+          "prior of the residual time offset fitted alongside, s");
 }
 
 namespace {
@@ -69,8 +71,12 @@ int LeverArmCalibration::add(const std::vector<LeverArmLivoSample>& livo,
     const double span = l[k + 1].t_s - l[k].t_s;
     const double a = span > 0.0 ? (s.t_s - l[k].t_s) / span : 0.0;
     const Eigen::Vector3d v = (1.0 - a) * l[k].imu_velocity_enu + a * l[k + 1].imu_velocity_enu;
-    const Eigen::Matrix3d A = (1.0 - a) * l[k].rate_matrix_enu + a * l[k + 1].rate_matrix_enu;
-    const Eigen::Vector3d b = s.velocity_mps - v;  // = A * lever + noise
+    Eigen::Matrix<double, 3, 4> A;
+    A.leftCols<3>() = (1.0 - a) * l[k].rate_matrix_enu + a * l[k + 1].rate_matrix_enu;
+    // The acceleration: what a residual time offset tau adds (v(t + tau) - v(t)).
+    A.col(3) = span > 0.0 ? Eigen::Vector3d((l[k + 1].imu_velocity_enu - l[k].imu_velocity_enu) / span)
+                          : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d b = s.velocity_mps - v;  // = A * (lever, tau) + noise
     AtA_ += A.transpose() * A;
     Atb_ += A.transpose() * b;
     btb_ += b.squaredNorm();
@@ -92,22 +98,29 @@ LeverArmEstimate LeverArmCalibration::estimate(const Eigen::Vector3d& guess) con
   // the prior's information in the same units.
   // A direction no turn observed has no information: a whisker of regularisation keeps the
   // free fit defined there without moving the observed directions.
-  const Eigen::Matrix3d regularised = AtA_ + 1e-9 * (AtA_.trace() + 1.0) * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d free = regularised.ldlt().solve(Atb_);
+  const Matrix4 regularised = AtA_ + 1e-9 * (AtA_.trace() + 1.0) * Matrix4::Identity();
+  const Vector4 free = regularised.ldlt().solve(Atb_);
   const double free_ss = btb_ - 2.0 * free.dot(Atb_) + free.dot(AtA_ * free);
   double variance = std::max(free_ss, 0.0) / std::max(1, 3 * samples_ - 3);
   variance = std::max(variance, 1e-8);  // (0.1 mm/s)^2: a noiseless fixture stays solvable
-  const double prior_info = 1.0 / (options_.prior_sigma_m * options_.prior_sigma_m);
-  const Eigen::Matrix3d information = AtA_ / variance + prior_info * Eigen::Matrix3d::Identity();
-  const Eigen::Vector3d rhs = Atb_ / variance + prior_info * guess;
-  const Eigen::LDLT<Eigen::Matrix3d> solver(information);
+  Vector4 prior_info, prior_mean;
+  prior_info << Eigen::Vector3d::Constant(1.0 / (options_.prior_sigma_m * options_.prior_sigma_m)),
+      1.0 / (options_.time_offset_sigma_s * options_.time_offset_sigma_s);
+  prior_mean << guess, 0.0;
+  const Matrix4 information = AtA_ / variance + Matrix4(prior_info.asDiagonal());
+  const Vector4 rhs = Atb_ / variance + prior_info.cwiseProduct(prior_mean);
+  const Eigen::LDLT<Matrix4> solver(information);
   if (solver.info() != Eigen::Success) {
     e.reason = "normal equations not solvable";
     return e;
   }
-  e.lever_arm = solver.solve(rhs);
-  e.covariance = solver.solve(Eigen::Matrix3d::Identity());
-  const double ss = btb_ - 2.0 * e.lever_arm.dot(Atb_) + e.lever_arm.dot(AtA_ * e.lever_arm);
+  const Vector4 x = solver.solve(rhs);
+  const Matrix4 covariance = solver.solve(Matrix4::Identity());
+  e.lever_arm = x.head<3>();
+  e.covariance = covariance.topLeftCorner<3, 3>();
+  e.time_offset_residual_s = x[3];
+  e.time_offset_residual_sigma_s = std::sqrt(std::max(covariance(3, 3), 0.0));
+  const double ss = btb_ - 2.0 * x.dot(Atb_) + x.dot(AtA_ * x);
   e.rms_mps = std::sqrt(std::max(ss, 0.0) / (3.0 * samples_));
   e.ok = e.lever_arm.allFinite() && e.covariance.allFinite();
   if (!e.ok) e.reason = "non-finite solution";

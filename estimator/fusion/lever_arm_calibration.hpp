@@ -30,6 +30,11 @@ struct LeverArmCalibrationOptions {
   // Around the rig's guess (a tape measure's, to 10 cm): what the motion does not observe stays
   // near it. The urban drive's vertical arm (it hardly rolls) went 0.44 m off with 0.5.
   double prior_sigma_m = 0.1;
+  // In a turn at constant speed a time offset error tau adds a velocity a tau along the
+  // centripetal acceleration a = omega x v, across the body like a fore-aft lever arm's
+  // omega x l: 2.3 ms at 10 m/s is 2.3 cm of arm. The fit carries tau as a fourth unknown
+  // with this prior (speed changes in and out of turns tell them apart).
+  double time_offset_sigma_s = 0.01;
   void bind(ConfigSection& s);
 };
 
@@ -47,6 +52,10 @@ struct LeverArmEstimate {
   Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // with the prior
   double rms_mps = 0.0;  // residual of the high-passed velocities
+  // The time offset error fitted alongside: a GNSS velocity placed at LIVO time t is the
+  // motion's at t + this (the true offset is the one in use minus this).
+  double time_offset_residual_s = 0.0;
+  double time_offset_residual_sigma_s = 0.0;
   int samples = 0;       // GNSS velocities used, over every add()
 };
 
@@ -67,9 +76,11 @@ class LeverArmCalibration {
   LeverArmEstimate estimate(const Eigen::Vector3d& guess) const;
 
  private:
+  using Matrix4 = Eigen::Matrix4d;
+  using Vector4 = Eigen::Vector4d;
   LeverArmCalibrationOptions options_;
-  Eigen::Matrix3d AtA_ = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d Atb_ = Eigen::Vector3d::Zero();
+  Matrix4 AtA_ = Matrix4::Zero();  // unknowns: lever arm (3), residual time offset
+  Vector4 Atb_ = Vector4::Zero();
   double btb_ = 0.0;
   int samples_ = 0;
 };

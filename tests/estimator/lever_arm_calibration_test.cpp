@@ -25,7 +25,10 @@ Eigen::Vector3d body_rate(double t, bool roll) {
   return Eigen::Vector3d(roll ? 0.4 * std::sin(0.9 * t) : 0.0, 0.0, 0.3 * std::sin(2.0 * kPi * t / 12.0));
 }
 
-Motion simulate(const Eigen::Vector3d& lever, bool roll, double noise_mps, std::mt19937& rng) {
+// `gnss_late_ms`: each GNSS velocity is the motion's that many milliseconds after its tag (the
+// time offset in use that far off).
+Motion simulate(const Eigen::Vector3d& lever, bool roll, double noise_mps, std::mt19937& rng,
+                int gnss_late_ms = 0) {
   std::normal_distribution<double> n(0.0, 1.0);
   Motion m;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -33,15 +36,16 @@ Motion simulate(const Eigen::Vector3d& lever, bool roll, double noise_mps, std::
   for (int k = 0; k <= 60000; ++k) {  // 60 s
     const double t = k * dt;
     const Eigen::Vector3d w = body_rate(t, roll);
-    const Eigen::Vector3d v(10.0 + std::sin(0.3 * t), 2.0 * std::cos(0.2 * t), 0.1 * std::sin(t));
+    // Moving forward as a vehicle does (the velocity turns with the body), speed varying.
+    const Eigen::Vector3d v = R * Eigen::Vector3d(10.0 + 2.0 * std::sin(0.3 * t), 0.0, 0.1 * std::sin(t));
     if (k % 100 == 0) {
       // The IMU's integrated velocity drifts (accelerometer bias and tilt), slowly.
       const Eigen::Vector3d drift(0.01 * t, -0.004 * t, 1e-4 * t * t);
       m.livo.push_back({t, v + drift, R * hat(w)});
     }
-    if (k % 100 == 50) {
+    if (k % 100 == 50 + gnss_late_ms) {
       const Eigen::Vector3d noise = noise_mps * Eigen::Vector3d(n(rng), n(rng), n(rng));
-      m.gnss.push_back({t, v + R * w.cross(lever) + noise});
+      m.gnss.push_back({t - gnss_late_ms * dt, v + R * w.cross(lever) + noise});
     }
     R = R * so3::exp(w * dt);
   }
@@ -63,13 +67,36 @@ TEST(LeverArmCalibration, RecoversTheArmFromTurnsAndRolls) {
   EXPECT_EQ(e.samples, added);
   std::cout << "lever arm " << e.lever_arm.transpose() << " sigma "
             << e.covariance.diagonal().cwiseSqrt().transpose() << "\n";
-  EXPECT_LT((e.lever_arm - truth).norm(), 0.01) << e.lever_arm.transpose();
+  EXPECT_LT((e.lever_arm - truth).norm(), 0.02) << e.lever_arm.transpose();
   for (int i = 0; i < 3; ++i) {
+    // Fore-aft (x) trades with the time offset fitted alongside: in a vehicle's turn both move
+    // the velocity across the body; only the speed changes tell them apart.
     const double sigma = std::sqrt(e.covariance(i, i));
-    EXPECT_LT(sigma, 0.01);
+    EXPECT_LT(sigma, i == 0 ? 0.03 : 0.005) << "axis " << i;
     EXPECT_LT(std::abs(e.lever_arm[i] - truth[i]), 4.0 * sigma + 1e-3) << "axis " << i;
   }
   EXPECT_NEAR(e.rms_mps, 0.02, 0.01);
+}
+
+TEST(LeverArmCalibration, ATimeOffsetErrorIsFittedNotTakenForAnArm) {
+  // GNSS 8 ms later than the offset in use says (as if the offset were 8 ms off): the lateral
+  // velocity it adds in the turns is fitted as the time error, and the arm stays right.
+  std::mt19937 rng(34);
+  const Eigen::Vector3d truth(-0.5, 0.0, 0.45);
+  const Motion m = simulate(truth, true, 0.02, rng, 8);
+  LeverArmCalibration c(LeverArmCalibrationOptions{});
+  c.add(m.livo, m.gnss, -1.0, 61.0);
+  const LeverArmEstimate e = c.estimate(Eigen::Vector3d(-0.5, 0.0, 0.5));
+  ASSERT_TRUE(e.ok) << e.reason;
+  EXPECT_LT((e.lever_arm - truth).norm(), 0.04) << e.lever_arm.transpose();
+  EXPECT_LT(std::abs(e.lever_arm.x() - truth.x()), 3.0 * std::sqrt(e.covariance(0, 0)));
+  EXPECT_NEAR(e.time_offset_residual_s, 0.008, 0.004);
+  // Without the time column (a prior that pins it at zero) the same data move the arm.
+  LeverArmCalibrationOptions pinned;
+  pinned.time_offset_sigma_s = 1e-9;
+  LeverArmCalibration p(pinned);
+  p.add(m.livo, m.gnss, -1.0, 61.0);
+  EXPECT_GT((p.estimate(Eigen::Vector3d(-0.5, 0.0, 0.5)).lever_arm - truth).norm(), 0.05);
 }
 
 TEST(LeverArmCalibration, AnAxisNoTurnObservesStaysAtTheGuess) {
