@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "estimator/fusion/moving_mean.hpp"
+
 namespace livgo::fusion {
 
 void LeverArmCalibrationOptions::bind(ConfigSection& s) {
@@ -16,32 +18,6 @@ void LeverArmCalibrationOptions::bind(ConfigSection& s) {
 }
 
 namespace {
-
-// The LIVO samples minus their moving average over [t - w, t + w] (velocity and rate matrix
-// alike: the model is linear), for the samples with a full window; as high_pass() does for
-// the GNSS velocities.
-std::vector<LeverArmLivoSample> high_pass_livo(const std::vector<LeverArmLivoSample>& s, double w) {
-  std::vector<LeverArmLivoSample> out;
-  if (s.empty() || !(w > 0.0)) return out;
-  const double eps = 1e-9;
-  Eigen::Vector3d v_sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d a_sum = Eigen::Matrix3d::Zero();
-  size_t begin = 0, end = 0;
-  for (const LeverArmLivoSample& c : s) {
-    if (c.t_s - w < s.front().t_s - eps || c.t_s + w > s.back().t_s + eps) continue;
-    for (; end < s.size() && s[end].t_s <= c.t_s + w + eps; ++end) {
-      v_sum += s[end].imu_velocity_enu;
-      a_sum += s[end].rate_matrix_enu;
-    }
-    for (; s[begin].t_s < c.t_s - w - eps; ++begin) {
-      v_sum -= s[begin].imu_velocity_enu;
-      a_sum -= s[begin].rate_matrix_enu;
-    }
-    const double n = static_cast<double>(end - begin);
-    out.push_back({c.t_s, c.imu_velocity_enu - v_sum / n, c.rate_matrix_enu - a_sum / n});
-  }
-  return out;
-}
 
 bool increasing(const std::vector<LeverArmLivoSample>& s) {
   for (size_t i = 1; i < s.size(); ++i) {
@@ -59,7 +35,9 @@ int LeverArmCalibration::add(const std::vector<LeverArmLivoSample>& livo,
     if (!(gnss[i - 1].t_s < gnss[i].t_s)) return 0;
   }
   const double w = options_.high_pass_half_window_s;
-  const std::vector<LeverArmLivoSample> l = high_pass_livo(livo, w);
+  // Velocity and rate matrix alike: the model is linear.
+  const std::vector<LeverArmLivoSample> l = subtract_moving_mean(
+      livo, w, &LeverArmLivoSample::imu_velocity_enu, &LeverArmLivoSample::rate_matrix_enu);
   const std::vector<VelocitySample> g = high_pass(gnss, w);
   if (l.size() < 2) return 0;
   int added = 0;

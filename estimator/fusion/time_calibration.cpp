@@ -1,6 +1,7 @@
 #include "estimator/fusion/time_calibration.hpp"
 
 #include "core/statistics.hpp"
+#include "estimator/fusion/moving_mean.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -333,20 +334,7 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
 }
 
 std::vector<VelocitySample> high_pass(const std::vector<VelocitySample>& s, double half_window_s) {
-  std::vector<VelocitySample> out;
-  if (s.empty() || !(half_window_s > 0.0)) return out;
-  // Running sum over the samples in [t - w, t + w], two indices moving forward; `eps` keeps
-  // the window symmetric on regularly spaced stamps despite rounding.
-  const double w = half_window_s, eps = 1e-9;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  size_t begin = 0, end = 0;  // window [begin, end)
-  for (const VelocitySample& c : s) {
-    if (c.t_s - w < s.front().t_s - eps || c.t_s + w > s.back().t_s + eps) continue;
-    while (end < s.size() && s[end].t_s <= c.t_s + w + eps) sum += s[end++].velocity_mps;
-    while (s[begin].t_s < c.t_s - w - eps) sum -= s[begin++].velocity_mps;
-    out.push_back({c.t_s, c.velocity_mps - sum / static_cast<double>(end - begin)});
-  }
-  return out;
+  return subtract_moving_mean(s, half_window_s, &VelocitySample::velocity_mps);
 }
 
 TimeOffsetEstimate refine_time_offset(const std::vector<VelocitySample>& livo,
