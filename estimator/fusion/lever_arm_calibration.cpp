@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "estimator/fusion/moving_mean.hpp"
+#include "estimator/fusion/time_series.hpp"
 
 namespace livgo::fusion {
 
@@ -17,23 +17,9 @@ void LeverArmCalibrationOptions::bind(ConfigSection& s) {
           "prior of the residual time offset fitted alongside, s");
 }
 
-namespace {
-
-bool increasing(const std::vector<LeverArmLivoSample>& s) {
-  for (size_t i = 1; i < s.size(); ++i) {
-    if (!(s[i - 1].t_s < s[i].t_s)) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
 int LeverArmCalibration::add(const std::vector<LeverArmLivoSample>& livo,
                              const std::vector<VelocitySample>& gnss, double from_s, double to_s) {
-  if (livo.size() < 2 || gnss.empty() || !increasing(livo)) return 0;
-  for (size_t i = 1; i < gnss.size(); ++i) {
-    if (!(gnss[i - 1].t_s < gnss[i].t_s)) return 0;
-  }
+  if (livo.size() < 2 || gnss.empty() || !increasing(livo) || !increasing(gnss)) return 0;
   const double w = options_.high_pass_half_window_s;
   // Velocity and rate matrix alike: the model is linear.
   const std::vector<LeverArmLivoSample> l = subtract_moving_mean(
@@ -73,13 +59,13 @@ LeverArmEstimate LeverArmCalibration::estimate(const Eigen::Vector3d& guess) con
     return e;
   }
   // Residual variance per component from a fit without the prior (what the data say), then
-  // the prior's information in the same units.
-  // A direction no turn observed has no information: a whisker of regularisation keeps the
-  // free fit defined there without moving the observed directions.
+  // the prior's information in the same units. A direction no turn observed has no
+  // information: a whisker of regularisation keeps the free fit defined there without moving
+  // the observed directions.
   const Matrix4 regularised = AtA_ + 1e-9 * (AtA_.trace() + 1.0) * Matrix4::Identity();
   const Vector4 free = regularised.ldlt().solve(Atb_);
   const double free_ss = btb_ - 2.0 * free.dot(Atb_) + free.dot(AtA_ * free);
-  double variance = std::max(free_ss, 0.0) / std::max(1, 3 * samples_ - 3);
+  double variance = std::max(free_ss, 0.0) / std::max(1, 3 * samples_ - 4);  // four unknowns
   variance = std::max(variance, 1e-8);  // (0.1 mm/s)^2: a noiseless fixture stays solvable
   Vector4 prior_info, prior_mean;
   prior_info << Eigen::Vector3d::Constant(1.0 / (options_.prior_sigma_m * options_.prior_sigma_m)),

@@ -1,7 +1,7 @@
 #include "estimator/fusion/time_calibration.hpp"
 
 #include "core/statistics.hpp"
-#include "estimator/fusion/moving_mean.hpp"
+#include "estimator/fusion/time_series.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -47,14 +47,6 @@ std::string format(const char* text, double a, double b) {
   char buffer[200];
   std::snprintf(buffer, sizeof buffer, text, a, b);
   return buffer;
-}
-
-// `!(a > b)` also rejects NaN times. For speed and velocity samples.
-template <typename Sample>
-bool increasing(const std::vector<Sample>& s) {
-  for (size_t k = 1; k < s.size(); ++k)
-    if (!(s[k].t_s > s[k - 1].t_s)) return false;
-  return true;
 }
 
 // Linear interpolation of a sample's member, clamped to the end samples.

@@ -1,12 +1,23 @@
 #pragma once
-// A high-pass for time series: each sample minus the mean, over [t - w, t + w], of the members
-// named, for the samples with a full window on both sides (the ends are dropped). The time
-// calibration and the lever arm fit use it to drop what the IMU's integrated velocity drifts by.
-// Samples carry their time in `t_s`, in increasing order.
+// Time series of samples that carry their time in `t_s` (speeds, velocities, the lever arm
+// fit's LIVO samples): the checks and the high-pass the time calibration and the lever arm fit
+// share.
 #include <tuple>
 #include <vector>
 
 namespace livgo::fusion {
+
+// Strictly increasing times; `!(a > b)` also rejects NaN times.
+template <typename Sample>
+bool increasing(const std::vector<Sample>& s) {
+  for (size_t k = 1; k < s.size(); ++k)
+    if (!(s[k].t_s > s[k - 1].t_s)) return false;
+  return true;
+}
+
+// A high-pass: each sample minus the mean, over [t - w, t + w], of the members named, for the
+// samples with a full window on both sides (the ends are dropped). Drops what the IMU's
+// integrated velocity drifts by. Samples in increasing time.
 
 template <class Sample, class... Fields>
 std::vector<Sample> subtract_moving_mean(const std::vector<Sample>& s, double half_window_s,
