@@ -9,7 +9,7 @@ livgo_add_library(livgo_gnss
 # The filter: no file or network I/O, no PCL/ROS types (DESIGN.md "Estimator").
 livgo_add_library(livgo_estimator
   SOURCES esikf/state.cpp esikf/imu_propagation.cpp esikf/iterated_update.cpp
-          esikf/imu_initializer.cpp
+          esikf/imu_initializer.cpp esikf/rts_smoother.cpp
           lidar/preprocess.cpp lidar/undistortion.cpp lidar/voxel_map.cpp
           lidar/point_to_plane.cpp lidar/degeneracy.cpp lidar/registration.cpp
           fusion/time_calibration.cpp fusion/enu_alignment.cpp fusion/gnss_update_model.cpp

@@ -1,5 +1,6 @@
 #include "estimator/estimator.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -128,6 +129,7 @@ void Estimator::feed_gnss(const GnssEpoch& epoch) {
       gnss_->anchor_to_newest_fix(state_, covariance_);
       // From now on the map may drift from G (see GnssFusionOptions::map_offset_walk_*).
       if (map_offset_estimated()) set_map_offset_walk();
+      if (options_.smoother.enable) smoother_.begin(state_, covariance_);
     }
     return;
   }
@@ -206,6 +208,7 @@ void Estimator::relocalise(const std::string& reason, double gap_s) {
     return;
   }
   events_.push_back(reason + ": re-localising (constant-velocity bridge, priors widened)");
+  smoother_.end();  // nothing links the states across the gap
   imu_buffer_.clear();
   motion_.clear();
   have_last_imu_ = false;
@@ -306,12 +309,15 @@ void Estimator::process_gnss(const GnssEpoch& epoch) {
   propagate_to(gnss_->livo_time(epoch), &motion_);
   if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
     drop("gnss: propagation to the epoch failed");  // the next scan re-localises
+    smoother_.end();
     return;
   }
   const esikf::State predicted = state_;
+  const esikf::Covariance predicted_cov = covariance_;
   fusion::GnssEpochReport report = gnss_->update(
       epoch, last_imu_.gyro, last_degeneracy_.smoothed_position, state_, covariance_,
       options_.update);
+  smoother_.add(predicted, predicted_cov, state_, covariance_, false);
   // The motion recorded since the last scan end moves with the correction, so the next
   // scan's undistortion sees one continuous trajectory.
   const Eigen::Matrix3d dR = state_.R * predicted.R.transpose();
@@ -331,6 +337,31 @@ void Estimator::set_map_offset_walk() {
   const double scale = last_degeneracy_.degenerate ? 1.0 : o.map_offset_walk_structured_scale;
   noise_.map_offset_walk_horizontal = scale * o.map_offset_walk_horizontal_m;
   noise_.map_offset_walk_vertical = scale * o.map_offset_walk_vertical_m;
+}
+
+void Estimator::tie_map_to_weak_directions(const esikf::Covariance& information) {
+  const double limit = gnss_->options().map_offset_follow_information;
+  if (!(limit > 0.0)) return;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(
+      information.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
+  Eigen::Matrix3d weak = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    if (eig.eigenvalues()[i] < limit) {
+      const Eigen::Vector3d u = eig.eigenvectors().col(i);
+      weak += u * u.transpose();
+    }
+  }
+  if (weak.isZero()) return;
+  esikf::ConsiderBlock* anchor = tdcp_anchor();
+  esikf::tie_map_offset_to_position(covariance_, weak, anchor ? &anchor->cross : nullptr);
+}
+
+std::vector<esikf::State> Estimator::smoothed_frames() const {
+  std::vector<esikf::State> out;
+  for (const auto& n : smoother_.smooth()) {
+    if (n.frame) out.push_back(n.state);
+  }
+  return out;
 }
 
 Estimator::Snapshot Estimator::snapshot() {
@@ -369,7 +400,8 @@ void Estimator::propagate_to(Time t, std::vector<lidar::MotionSample>* motion) {
       motion->push_back(m);
     }
     const Eigen::Vector3d v_before = state_.v;
-    esikf::propagate(state_, covariance_, last_imu_, next, noise_, tdcp_anchor());
+    esikf::propagate(state_, covariance_, last_imu_, next, noise_, tdcp_anchor(),
+                     smoother_.transition());
     imu_velocity_gain_ += state_.v - v_before;
     last_imu_ = next;
   };
@@ -404,6 +436,8 @@ void Estimator::process_scan(const LidarScan& scan) {
   }
   const Eigen::Matrix3d predicted_R = state_.R;
   const Eigen::Vector3d predicted_p = state_.p;
+  const esikf::State predicted_state = state_;
+  const esikf::Covariance predicted_cov = covariance_;
 
   // Every valid return is undistorted once (the output cloud needs them all); the update's
   // subset is then chosen on a grid shifted at random every scan (see preprocess.hpp).
@@ -441,6 +475,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.degeneracy.degenerate = true;
     r.timings.total_ms = ms_since(frame_start);
     results_.push_back(std::move(r));
+    smoother_.add(predicted_state, predicted_cov, state_, covariance_, true);
     return;
   }
 
@@ -469,9 +504,14 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.degeneracy = degeneracy_.add(r.status == FrameStatus::ok ? u.information
                                                                : esikf::Covariance::Zero());
     last_degeneracy_ = r.degeneracy;
-    if (map_offset_estimated()) set_map_offset_walk();
+    if (map_offset_estimated()) {
+      set_map_offset_walk();
+      tie_map_to_weak_directions(r.status == FrameStatus::ok ? u.information
+                                                             : esikf::Covariance::Zero());
+    }
   }
   r.timings.update_ms = ms_since(t0);
+  smoother_.add(predicted_state, predicted_cov, state_, covariance_, true);
 
   t0 = Clock::now();
   // imu_only frames extend the map too (as FAST-LIVO2 does): without it a map that lost

@@ -20,6 +20,7 @@
 #include "estimator/esikf/imu_initializer.hpp"
 #include "estimator/esikf/imu_propagation.hpp"
 #include "estimator/esikf/iterated_update.hpp"
+#include "estimator/esikf/rts_smoother.hpp"
 #include "estimator/fusion/gnss_fusion.hpp"
 #include "estimator/lidar/degeneracy.hpp"
 #include "estimator/lidar/point_to_plane.hpp"
@@ -59,6 +60,7 @@ struct EstimatorOptions {
   EstimatorLimits limits;
   fusion::GnssFusionOptions gnss;
   VisualOptions visual;
+  esikf::RtsSmootherOptions smoother;
   RigOptions rig;
 
   // Visits (section name, options) for every section the estimator reads, `rig` included.
@@ -75,6 +77,7 @@ struct EstimatorOptions {
     visit("estimator", limits);
     visit("gnss", gnss);
     visit("visual", visual);
+    visit("smoother", smoother);
   }
 };
 
@@ -140,6 +143,9 @@ class Estimator {
   const lidar::VoxelMap& map() const { return *map_; }
   // Counts of dropped inputs by reason.
   const std::map<std::string, size_t>& drops() const { return drops_; }
+  // The LiDAR frames since the georeference, smoothed over the whole run (options.smoother;
+  // call after finish()). Empty when off or never georeferenced.
+  std::vector<esikf::State> smoothed_frames() const;
 
  private:
   void process_ready();
@@ -178,8 +184,11 @@ class Estimator {
     return gnss_ && gnss_->georeferenced() && gnss_->estimates_map_offset();
   }
   void set_map_offset_walk();  // the offset's process noise for the scene the LiDAR sees
+  // GnssFusionOptions::map_offset_follow_information, from the frame's LiDAR information.
+  void tie_map_to_weak_directions(const esikf::Covariance& information);
   esikf::State state_;
   esikf::Covariance covariance_ = esikf::Covariance::Identity();
+  esikf::RtsRecorder smoother_;  // active between the georeference and a re-localisation
   ImuSample last_imu_;  // the IMU sample at state_.t (interpolated at scan ends)
   bool have_last_imu_ = false;
   // Sum of the velocity changes the IMU propagation applied (no update moves it): the GNSS

@@ -17,8 +17,11 @@ struct SpanCorrection {
 };
 
 // `trajectory` in LIVO time (G); `position_covariances` the filter's, per pose, in G.
+// `join_shift_G`: what the outputs moved the first pose after the georeference by (the
+// smoother's change there), so that the span still joins it.
 SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
                                          const eval::Trajectory& trajectory,
-                                         const std::vector<Eigen::Matrix3d>& position_covariances);
+                                         const std::vector<Eigen::Matrix3d>& position_covariances,
+                                         const Eigen::Vector3d& join_shift_G = Eigen::Vector3d::Zero());
 
 }  // namespace livgo::pipeline

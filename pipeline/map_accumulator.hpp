@@ -29,6 +29,11 @@ class MapAccumulator {
     double gps_time = 0.0;
   };
   std::vector<FrameSpan> frames() const;
+  // Moves points [first, end) (a frame's, after the run: the voxel thinning is not redone).
+  template <class F>
+  void transform_points(size_t first, size_t end, F&& f) {
+    for (size_t i = first; i < end && i < points_.size(); ++i) points_[i] = f(points_[i]);
+  }
 
  private:
   double voxel_m_;

@@ -15,6 +15,7 @@
 #include "ingest/rosbag_source.hpp"
 #include "ingest/ubx_source.hpp"
 #include "pipeline/bootstrap_span.hpp"
+#include "pipeline/run_smoothing.hpp"
 #include "pipeline/map_accumulator.hpp"
 #include "pipeline/point_cloud_io.hpp"
 #include "pipeline/trajectory_export.hpp"
@@ -407,6 +408,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   }
 
   progress.begin_stage("writing outputs", 0.95, 1.0);
+  // After the georeference the outputs are the smoothed run (options.estimator.smoother).
+  const RunSmoothing smoothing = apply_smoothing(estimator.smoothed_frames(), trajectory, map);
   frames.close(folder.file("frames.csv"));
   eval::write_tum(folder.file("trajectory_local.tum"), trajectory);
   const fusion::GnssFusion* fusion = estimator.gnss();
@@ -432,7 +435,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     const fusion::Georeference& g = *fusion->georeference();
     SpanCorrection bootstrap_span;
     if (options.output.smooth_bootstrap) {
-      bootstrap_span = bootstrap_span_correction(g, trajectory, position_covariances);
+      bootstrap_span = bootstrap_span_correction(g, trajectory, position_covariances,
+                                                 smoothing.first_change_G);
     }
     eval::Trajectory enu;
     enu.enu_origin = g.enu_origin;
@@ -454,6 +458,12 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     {
       std::ofstream out(folder.file("georef.json"));
       georef_out = georef_json(g);
+      georef_out["smoother"] = {{"enabled", options.estimator.smoother.enable},
+                                {"poses", smoothing.poses},
+                                {"map_frames", smoothing.map_frames},
+                                {"position_change_rms_m", smoothing.position_rms_m},
+                                {"position_change_max_m", smoothing.position_max_m},
+                                {"rotation_change_max_deg", smoothing.rotation_max_deg}};
       georef_out["bootstrap_span"] = {{"smoothed", options.output.smooth_bootstrap},
                                       {"frames", bootstrap_span.by_pose.size()},
                                       {"gnss_fixes", bootstrap_span.fixes},

@@ -225,12 +225,19 @@ RigOptions rig_for(const SimulationOptions& o) {
 }
 
 // Estimator settings a user picks for the platform (README "LIO accuracy"): config/presets/
-// compiled in. Only fixed-wing flights have one (uav.yaml: ground 75-150 m away, where 0.5 m
-// voxels hold a point or two per scan).
+// compiled in. Fixed-wing flights (uav.yaml: ground 75-150 m away, where 0.5 m voxels hold a
+// point or two per scan) and handheld rigs (handheld.yaml: indoor corridors without GNSS).
 std::string platform_preset_yaml(MotionStyle style) {
-  if (style != MotionStyle::fixed_wing) return "";
-  for (const auto& [name, text] : platform_presets()) {
-    if (name == "uav") return "\n# config/presets/uav.yaml, for a fixed-wing flight:\n" + text;
+  const char* name = style == MotionStyle::fixed_wing ? "uav"
+                     : style == MotionStyle::handheld ? "handheld"
+                                                      : nullptr;
+  if (!name) return "";
+  for (const auto& [preset, text] : platform_presets()) {
+    if (preset == name) {
+      return std::string("\n# config/presets/") + name + ".yaml, for a " +
+             (style == MotionStyle::fixed_wing ? "fixed-wing flight" : "handheld rig") + ":\n" +
+             text;
+    }
   }
   return "";
 }

@@ -100,7 +100,7 @@ ImuTransition imu_transition(const State& x, const Eigen::Vector3d& gyro,
 }
 
 void propagate(State& x, Covariance& P, const ImuSample& a, const ImuSample& b,
-               const ProcessNoise& noise, ConsiderBlock* consider) {
+               const ProcessNoise& noise, ConsiderBlock* consider, Covariance* transition) {
   const double dt = diff_seconds(b.t, a.t);
   if (!(dt > 0.0)) return;
   const Eigen::Vector3d gyro = 0.5 * (a.gyro + b.gyro);
@@ -111,6 +111,7 @@ void propagate(State& x, Covariance& P, const ImuSample& a, const ImuSample& b,
   P = t.F * P * t.F.transpose() + t.Q;
   P = 0.5 * (P + P.transpose());
   if (consider && consider->size() > 0) consider->cross = t.F * consider->cross;
+  if (transition) *transition = t.F * *transition;
 }
 
 }  // namespace livgo::esikf

@@ -50,9 +50,11 @@ ImuTransition imu_transition(const State& x, const Eigen::Vector3d& gyro,
                              const Eigen::Vector3d& accel, double dt, const ProcessNoise& noise);
 
 // Propagates state and covariance from sample a to sample b (b.t > a.t) with their mean, and
-// the cross-covariance of a consider block (consider.cross = F consider.cross) when given.
+// the cross-covariance of a consider block (consider.cross = F consider.cross) when given,
+// and accumulates the transition (*transition = F *transition) when given (the smoother's).
 void propagate(State& x, Covariance& P, const ImuSample& a, const ImuSample& b,
-               const ProcessNoise& noise, ConsiderBlock* consider = nullptr);
+               const ProcessNoise& noise, ConsiderBlock* consider = nullptr,
+               Covariance* transition = nullptr);
 
 ProcessNoise make_process_noise(const PropagationOptions& options, double gyro_density,
                                 double accel_density, double gyro_bias_walk,

@@ -104,6 +104,24 @@ Eigen::Matrix3d map_relative_position_covariance(const Covariance& P, bool map_o
          P.block<3, 3>(idx::map_offset, idx::map_offset);
 }
 
+void tie_map_offset_to_position(Covariance& P, const Eigen::Matrix3d& weak,
+                                Eigen::Matrix<double, idx::dim, Eigen::Dynamic>* cross) {
+  // T is the identity except the map-offset rows: [weak on pos, I - weak on map_offset].
+  // Applied as row/column operations on the six affected rows (P' = T P T^T).
+  const Eigen::Matrix3d keep = Eigen::Matrix3d::Identity() - weak;
+  const auto apply_rows = [&](auto& M) {
+    const Eigen::MatrixXd rows = weak * M.template middleRows<3>(idx::pos) +
+                                 keep * M.template middleRows<3>(idx::map_offset);
+    M.template middleRows<3>(idx::map_offset) = rows;
+  };
+  apply_rows(P);
+  const Eigen::MatrixXd cols = P.middleCols<3>(idx::pos) * weak.transpose() +
+                               P.middleCols<3>(idx::map_offset) * keep.transpose();
+  P.middleCols<3>(idx::map_offset) = cols;
+  P = 0.5 * (P + P.transpose()).eval();
+  if (cross) apply_rows(*cross);
+}
+
 bool is_valid(const State& x) {
   const bool finite = x.R.allFinite() && x.p.allFinite() && x.v.allFinite() &&
                       x.gyro_bias.allFinite() && x.accel_bias.allFinite() &&

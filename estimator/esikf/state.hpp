@@ -66,6 +66,15 @@ Covariance boxminus_jacobian(const State& x, const State& x0);
 // information form), so the position's own block.
 Eigen::Matrix3d map_relative_position_covariance(const Covariance& P, bool map_offset_is_state);
 
+// The map laid down at a pose the LiDAR cannot hold along a direction u carries that pose's
+// error along u: the points are placed at p - m, so their offset from G is the state's offset
+// plus the position error (dm_new = dp along u). `weak` (3x3, a projector onto the weak
+// directions in G, symmetric) applies dm' = (I - weak) dm + weak dp to the covariance and to
+// the consider block's cross-covariance (`cross` may be null). Nothing else changes: no
+// mean moves, and where weak is 0 the covariance stays as it was.
+void tie_map_offset_to_position(Covariance& P, const Eigen::Matrix3d& weak,
+                                Eigen::Matrix<double, idx::dim, Eigen::Dynamic>* cross);
+
 // True when every field is finite and R is a rotation (within 1e-6).
 bool is_valid(const State& x);
 

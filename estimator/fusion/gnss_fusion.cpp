@@ -117,6 +117,9 @@ void GnssFusionOptions::bind(ConfigSection& s) {
           "the same for the map's height, m/sqrt(s)");
   s.field("map_offset_walk_structured_scale", map_offset_walk_structured_scale,
           "the walk rates apply while the LiDAR is degenerate, times this otherwise");
+  s.field("map_offset_follow_information", map_offset_follow_information,
+          "position directions with less LiDAR information than this (m^-2) give the map "
+          "offset the position's error every frame (0: off)");
   s.section("spp", spp);
   s.section("bootstrap_filter", bootstrap_filter);
   s.section("time_calibration", time_calibration);

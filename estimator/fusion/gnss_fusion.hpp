@@ -127,6 +127,15 @@ struct GnssFusionOptions {
   double map_offset_walk_horizontal_m = 0.02;
   double map_offset_walk_vertical_m = 0.02;
   double map_offset_walk_structured_scale = 0.0;
+  // The map laid down along a direction the LiDAR does not hold (a corridor's axis, flat
+  // ground's horizontal) is placed where the dead-reckoned pose thinks it is, so its offset
+  // from G carries the pose's error there: after every frame, position-information
+  // eigen-directions below this (m^-2; every direction on a frame without a LiDAR update)
+  // give the map offset the position's error (esikf::tie_map_offset_to_position). Then a
+  // GNSS fix after a corridor moves the pose and the map it laid together, where the walk
+  // above gave the map a few centimetres of freedom against metres of dead reckoning.
+  // 0: off (the walk alone).
+  double map_offset_follow_information = 0.0;
 
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
   gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference

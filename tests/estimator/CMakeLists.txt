@@ -1,4 +1,4 @@
-livgo_add_test(esikf_tests SOURCES esikf_test.cpp DEPS livgo_estimator)
+livgo_add_test(esikf_tests SOURCES esikf_test.cpp rts_smoother_test.cpp DEPS livgo_estimator)
 livgo_add_test(lidar_tests SOURCES voxel_map_test.cpp lidar_test.cpp flat_tables_test.cpp
   DEPS livgo_estimator)
 livgo_add_test(gnss_tests SOURCES gnss_models_test.cpp gnss_spp_test.cpp

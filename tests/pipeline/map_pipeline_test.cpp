@@ -157,6 +157,47 @@ TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
   EXPECT_GT(stats["gnss"]["measurements"]["pseudorange"]["used"].get<int>(), 100);
 }
 
+// The smoother (handheld preset) replaces the poses after the georeference and moves their
+// frames' map points; off, the outputs are the filter's.
+TEST(MapPipeline, SmootherReplacesThePosesAfterTheGeoreference) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  auto options = options_for(log);
+  options.estimator.gnss.enable = true;
+  options.estimator.smoother.enable = false;
+  const fs::path plain_out = scratch("gnss_unsmoothed");
+  ASSERT_TRUE(map_campus_log(options, plain_out).georeferenced);
+  options.estimator.smoother.enable = true;
+  const fs::path smoothed_out = scratch("gnss_smoothed");
+  ASSERT_TRUE(map_campus_log(options, smoothed_out).georeferenced);
+
+  const auto plain = nlohmann::json::parse(std::ifstream(plain_out / "georef.json"));
+  const auto smoothed = nlohmann::json::parse(std::ifstream(smoothed_out / "georef.json"));
+  EXPECT_EQ(plain["smoother"]["poses"].get<int>(), 0);
+  const int poses = smoothed["smoother"]["poses"].get<int>();
+  const double change = smoothed["smoother"]["position_change_max_m"].get<double>();
+  std::cout << "campus 20 s: smoother moved " << poses << " poses by up to " << change << " m\n";
+  EXPECT_GT(poses, 20);  // the last seconds, after the georeference
+  EXPECT_EQ(smoothed["smoother"]["map_frames"].get<int>(), poses);
+  EXPECT_GT(change, 0.0);
+  EXPECT_LT(change, 0.5);
+  // The last pose is the filter's own; earlier ones after the georeference moved.
+  const eval::Trajectory a = eval::read_tum((plain_out / "trajectory_enu.tum").string());
+  const eval::Trajectory b = eval::read_tum((smoothed_out / "trajectory_enu.tum").string());
+  ASSERT_EQ(a.poses.size(), b.poses.size());
+  EXPECT_LT((a.poses.back().position - b.poses.back().position).norm(), 1e-6);
+  const size_t mid = a.poses.size() - static_cast<size_t>(poses) / 2;
+  EXPECT_GT((a.poses[mid].position - b.poses[mid].position).norm(), 1e-6);
+  // Not worse against the truth than the filter by more than a few centimetres.
+  const eval::LogTruth truth = eval::read_log_truth(log);
+  eval::EvalOptions eo;
+  eo.align = eval::AlignMode::none;
+  const double ra = eval::evaluate(truth.gt, a, eo).ate_translation_m.rmse;
+  const double rb = eval::evaluate(truth.gt, b, eo).ate_translation_m.rmse;
+  std::cout << "campus 20 s ENU RMSE: filter " << ra << " m, smoothed " << rb << " m\n";
+  EXPECT_LT(rb, ra + 0.05);
+}
+
 // Every re-fit of the time offset after the georeference is in stats.json (gnss.
 // time_offset_refinements), and the offset kept stays within the 10 ms asked of it.
 TEST(MapPipeline, TimeOffsetRefitsAreOnRecord) {
