@@ -11,21 +11,31 @@ void RtsSmootherOptions::bind(ConfigSection& s) {
           "trajectory and map outputs");
 }
 
-void RtsRecorder::begin(const State& x, const Covariance& P) {
+void RtsRecorder::begin(const State& x, const Covariance& P, bool frame) {
   Node n;
   n.posterior = x;
   n.predicted = x;
   n.gain.setZero();
   n.linked = false;
+  n.frame = frame;
   nodes_.push_back(n);
   last_posterior_cov_ = P;
   transition_.setIdentity();
   active_ = true;
+  restart_ = false;
+}
+
+void RtsRecorder::end() {
+  restart_ = active_;
+  active_ = false;
 }
 
 void RtsRecorder::add(const State& predicted, const Covariance& predicted_cov,
                       const State& posterior, const Covariance& posterior_cov, bool frame) {
-  if (!active_) return;
+  if (!active_) {
+    if (restart_) begin(posterior, posterior_cov, frame);
+    return;
+  }
   Node n;
   n.posterior = posterior;
   n.predicted = predicted;

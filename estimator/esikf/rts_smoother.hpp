@@ -32,8 +32,10 @@ class RtsRecorder {
  public:
   // Starts a chain at a posterior (the georeference's conditioned state). A running chain
   // ends there: nothing links the two.
-  void begin(const State& x, const Covariance& P);
-  void end() { active_ = false; }  // a re-localisation: the next begin() starts a new chain
+  void begin(const State& x, const Covariance& P, bool frame = false);
+  // A re-localisation: nothing links the states across it. The next add() starts a new chain
+  // at its posterior.
+  void end();
   bool active() const { return active_; }
 
   // The propagation's error-state transition since the last node (Phi := F Phi).
@@ -60,6 +62,7 @@ class RtsRecorder {
     bool frame = false;
   };
   bool active_ = false;
+  bool restart_ = false;  // end() was called on a running chain
   std::vector<Node> nodes_;
   Covariance last_posterior_cov_ = Covariance::Zero();
   Covariance transition_ = Covariance::Identity();

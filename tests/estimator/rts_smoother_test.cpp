@@ -117,6 +117,24 @@ TEST(RtsSmoother, ABrokenChainIsNotSmoothedAcross) {
   EXPECT_DOUBLE_EQ(s[0].state.p.x(), 0.0);
   EXPECT_NEAR(s[1].state.p.x(), 5.5, 1e-9);  // half way: gain P / 2P
   EXPECT_DOUBLE_EQ(s[2].state.p.x(), 6.0);
+
+  // A re-localisation ends the chain; the next node starts a new one, which later nodes
+  // smooth, but not across the break.
+  rec.end();
+  EXPECT_FALSE(rec.active());
+  State d = c;
+  d.p.x() = 10.0;
+  rec.add(d, P, d, P, true);  // starts the new chain
+  EXPECT_TRUE(rec.active());
+  State e = d;
+  e.p.x() = 11.0;
+  *rec.transition() = Covariance::Identity();
+  rec.add(d, P * 2.0, e, P, true);
+  const auto t = rec.smooth();
+  ASSERT_EQ(t.size(), 5u);
+  EXPECT_DOUBLE_EQ(t[2].state.p.x(), 6.0);  // the old chain's end, untouched by the new one
+  EXPECT_NEAR(t[3].state.p.x(), 10.5, 1e-9);
+  EXPECT_TRUE(t[3].frame);
 }
 
 TEST(MapOffsetTie, GivesTheOffsetThePositionsErrorAlongTheWeakDirection) {
