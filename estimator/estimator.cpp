@@ -1,6 +1,7 @@
 #include "estimator/estimator.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -484,7 +485,12 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.status = FrameStatus::first_frame;
   } else {
     const Snapshot prior = snapshot();
-    lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, options_.lidar_update,
+    lidar::PointToPlaneOptions update_options = options_.lidar_update;
+    if (gnss_ && gnss_->georeferenced()) {
+      update_options.min_information =
+          std::max(update_options.min_information, gnss_->options().lidar_min_information);
+    }
+    lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, update_options,
                                    map_offset_estimated());
     const esikf::UpdateResult u =
         esikf::iterated_update(state_, covariance_, model, options_.update, tdcp_anchor());

@@ -7,10 +7,17 @@ gnss:
   # threshold) give the map offset the position's error every frame, so a fix after the
   # corridor moves the pose and the map it laid together.
   map_offset_follow_information: 2000
+  # Once georeferenced, pose directions with less LiDAR information than this are left to the
+  # IMU, the GNSS and the smoother (the LIO alone keeps lidar_update.min_information, 1000):
+  # a corridor's axis at 1000-2000 m^-2 had the filter sure, to centimetres, of a pose 2-3 m
+  # off, and the fixes after the corridor were gated. Campus seeds 1 / 2 / 3 (ENU / ATE m),
+  # with the other two settings here: 0.89 / 0.136, 1.72 / 0.092, 2.06 / 0.74 without this;
+  # 0.92 / 0.050, 1.72 / 0.075, 1.50 / 0.165 at 5000 (2000: ATE 0.038, 0.117, 0.361).
+  lidar_min_information: 5000
 # The outputs after the georeference are the run smoothed backwards (Rauch-Tung-Striebel):
 # the correction the fixes after a corridor bring reaches the poses inside it. Simulated
-# campus walk (40 s corridor), with the line above: ATE 0.43 -> 0.14 m (seed 1), 0.54 -> 0.09 m
-# (seed 2); ENU 0.73 -> 0.89 m and 1.79 -> 1.72 m (the final E_T_G's height moves with the
-# trajectory). Open field: 0.40 / 0.150 -> 0.39 / 0.151 m.
+# campus walk (40 s corridor), with the tie above (before the floor): ATE 0.43 -> 0.14 m
+# (seed 1), 0.54 -> 0.09 m (seed 2); ENU 0.73 -> 0.89 m and 1.79 -> 1.72 m (the final E_T_G's
+# height moves with the trajectory). Open field: 0.40 / 0.150 -> 0.39 / 0.151 m.
 smoother:
   enable: true

@@ -120,6 +120,9 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("map_offset_follow_information", map_offset_follow_information,
           "position directions with less LiDAR information than this (m^-2) give the map "
           "offset the position's error every frame (0: off)");
+  s.field("lidar_min_information", lidar_min_information,
+          "after the georeference, the LiDAR's weak-direction floor is at least this, m^-2 "
+          "(0: lidar_update.min_information)");
   s.section("spp", spp);
   s.section("bootstrap_filter", bootstrap_filter);
   s.section("time_calibration", time_calibration);

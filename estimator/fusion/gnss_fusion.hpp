@@ -136,6 +136,13 @@ struct GnssFusionOptions {
   // above gave the map a few centimetres of freedom against metres of dead reckoning.
   // 0: off (the walk alone).
   double map_offset_follow_information = 0.0;
+  // After the georeference, the LiDAR's weak-direction floor (PointToPlaneOptions::
+  // min_information) is at least this, m^-2: with GNSS to hold the absolute position, a
+  // corridor's axis at 1000-2000 m^-2 is better left to the IMU, the fixes after it and the
+  // smoother than to plane-fit noise that claims centimetres while the speed reads 2.5 % low
+  // (the campus walk: the filter sure of a pose 2-3 m off, the fixes after the corridor gated).
+  // The LIO alone keeps its own floor. 0: off.
+  double lidar_min_information = 0.0;
 
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
   gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
