@@ -76,7 +76,12 @@ std::vector<RtsRecorder::Smoothed> RtsRecorder::smooth() const {
       out[k].state = nodes_[k].posterior;
       continue;
     }
-    const ErrorVector d = boxminus(out[k + 1].state, next.predicted);
+    ErrorVector d = boxminus(out[k + 1].state, next.predicted);
+    // The receiver clocks are seeded and re-seeded by the GNSS (a fresh system's first epoch,
+    // a millisecond clock jump): a reset, not a measurement, kilometres apart from the
+    // prediction, which the gain would carry into the position through whatever correlation
+    // was there. The clocks' own information is epoch by epoch anyway: none goes back.
+    d.segment<kNumClockSystems + 1>(idx::clock).setZero();
     out[k].state = boxplus(nodes_[k].posterior, next.gain * d);
     out[k].state.t = nodes_[k].posterior.t;
   }

@@ -137,6 +137,28 @@ TEST(RtsSmoother, ABrokenChainIsNotSmoothedAcross) {
   EXPECT_TRUE(t[3].frame);
 }
 
+TEST(RtsSmoother, AClockSeededByTheGnssDoesNotReachThePosition) {
+  // The first epoch after the georeference seeds the GPS clock 75 km from the state's zero; a
+  // little correlation of position and clock in the covariances must not turn that into
+  // metres of position (a simulated open field went 17 m up that way).
+  RtsRecorder rec;
+  State a;
+  Covariance P = Covariance::Identity();
+  P(idx::pos + 2, idx::clock) = P(idx::clock, idx::pos + 2) = 0.3;
+  rec.begin(a, P);
+  *rec.transition() = Covariance::Identity();
+  State seeded = a;
+  seeded.clock_bias_m[0] = 7.5e4;
+  seeded.clock_drift_mps = 40.0;
+  Covariance predicted = 2.0 * P;
+  predicted(idx::pos + 2, idx::clock) = predicted(idx::clock, idx::pos + 2) = 0.0;
+  rec.add(a, predicted, seeded, P, true);
+  const auto s = rec.smooth();
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_LT(s[0].state.p.norm(), 1e-9);
+  EXPECT_DOUBLE_EQ(s[1].state.clock_bias_m[0], 7.5e4);  // the last node is the filter's
+}
+
 TEST(MapOffsetTie, GivesTheOffsetThePositionsErrorAlongTheWeakDirection) {
   std::mt19937 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
