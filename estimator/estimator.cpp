@@ -435,22 +435,21 @@ void Estimator::process_scan(const LidarScan& scan) {
     emit_skipped(scan, "propagation failed");
     return;
   }
-  const Eigen::Matrix3d predicted_R = state_.R;
-  const Eigen::Vector3d predicted_p = state_.p;
-  const esikf::State predicted_state = state_;
+  // The prediction: undistortion and the update's subset use its pose, the smoother all of it.
+  const esikf::State predicted = state_;
   const esikf::Covariance predicted_cov = covariance_;
 
   // Every valid return is undistorted once (the output cloud needs them all); the update's
   // subset is then chosen on a grid shifted at random every scan (see preprocess.hpp).
   t0 = Clock::now();
   const std::vector<Eigen::Vector3d> all_body =
-      lidar::undistort(valid, scan.start, motion, predicted_R, predicted_p, imu_T_lidar_);
+      lidar::undistort(valid, scan.start, motion, predicted.R, predicted.p, imu_T_lidar_);
   r.timings.undistort_ms = ms_since(t0);
 
   t0 = Clock::now();
   std::vector<Eigen::Vector3d> predicted_world;
   predicted_world.reserve(all_body.size());
-  for (const auto& b : all_body) predicted_world.push_back(predicted_R * b + predicted_p);
+  for (const auto& b : all_body) predicted_world.push_back(predicted.R * b + predicted.p);
   const std::vector<size_t> used = lidar::select_indices(
       predicted_world, options_.lidar,
       lidar::random_grid_offset(scans_processed_++, options_.lidar.downsample_voxel_m));
@@ -476,11 +475,12 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.degeneracy.degenerate = true;
     r.timings.total_ms = ms_since(frame_start);
     results_.push_back(std::move(r));
-    smoother_.add(predicted_state, predicted_cov, state_, covariance_, true);
+    smoother_.add(predicted, predicted_cov, state_, covariance_, true);
     return;
   }
 
   t0 = Clock::now();
+  bool update_failed = false;  // the update's state was invalid: the frame lays no map
   if (!map_started_) {
     r.status = FrameStatus::first_frame;
   } else {
@@ -498,6 +498,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.iterations = u.iterations;
     if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
       restore(prior);
+      update_failed = true;
       r.status = FrameStatus::imu_only;
       r.reason = "LiDAR update produced an invalid state; kept the prediction";
     } else if (!u.applied || static_cast<int>(model.matched()) < options_.limits.min_matches) {
@@ -512,17 +513,20 @@ void Estimator::process_scan(const LidarScan& scan) {
     last_degeneracy_ = r.degeneracy;
     if (map_offset_estimated()) {
       set_map_offset_walk();
-      tie_map_to_weak_directions(r.status == FrameStatus::ok ? u.information
-                                                             : esikf::Covariance::Zero());
+      // The map this frame lays (below) is placed at the pose along its weak directions.
+      if (!update_failed) {
+        tie_map_to_weak_directions(r.status == FrameStatus::ok ? u.information
+                                                               : esikf::Covariance::Zero());
+      }
     }
   }
   r.timings.update_ms = ms_since(t0);
-  smoother_.add(predicted_state, predicted_cov, state_, covariance_, true);
+  smoother_.add(predicted, predicted_cov, state_, covariance_, true);
 
   t0 = Clock::now();
   // imu_only frames extend the map too (as FAST-LIVO2 does): without it a map that lost
   // contact, or the first seconds of one, would never grow planes to match against.
-  if (r.status != FrameStatus::skipped && r.reason.rfind("LiDAR update produced", 0) != 0) {
+  if (r.status != FrameStatus::skipped && !update_failed) {
     std::vector<lidar::MapPoint> world;
     world.reserve(body.size());
     const Eigen::Matrix3d rot_cov = covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot);

@@ -15,9 +15,9 @@
 #include "ingest/rosbag_source.hpp"
 #include "ingest/ubx_source.hpp"
 #include "pipeline/bootstrap_span.hpp"
-#include "pipeline/run_smoothing.hpp"
 #include "pipeline/map_accumulator.hpp"
 #include "pipeline/point_cloud_io.hpp"
+#include "pipeline/run_smoothing.hpp"
 #include "pipeline/trajectory_export.hpp"
 
 namespace livgo::pipeline {

@@ -51,7 +51,6 @@ class RtsRecorder {
   };
   // Every node since the first begin(), in time order, smoothed within its chain.
   std::vector<Smoothed> smooth() const;
-  size_t nodes() const { return nodes_.size(); }
 
  private:
   struct Node {
