@@ -10,7 +10,8 @@ namespace livgo::pipeline {
 SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
                                          const eval::Trajectory& trajectory,
                                          const std::vector<Eigen::Matrix3d>& position_covariances,
-                                         const Eigen::Vector3d& join_shift_G) {
+                                         const Eigen::Vector3d& join_shift_G,
+                                         const fusion::SpanSmootherOptions& options) {
   const auto& a = g.alignment;
   std::vector<fusion::SpanNode> nodes;
   Eigen::Vector3d previous = Eigen::Vector3d::Zero();
@@ -38,7 +39,7 @@ SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
   // A fix belongs to a frame within half a 10 Hz frame; the end joins the conditioned state
   // to within a centimetre.
   out.by_pose = fusion::smooth_span_corrections(nodes, fixes, a.E_R_G * (g.fix_correction_G + join_shift_G),
-                                                1e-4, 0.05);
+                                                1e-4, 0.05, options);
   double sum = 0.0;
   for (const auto& c : out.by_pose) {
     sum += c.squaredNorm();

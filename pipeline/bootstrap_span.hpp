@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "eval/tum_io.hpp"
+#include "estimator/fusion/bootstrap_smoother.hpp"
 #include "estimator/fusion/gnss_fusion.hpp"
 
 namespace livgo::pipeline {
@@ -22,6 +23,7 @@ struct SpanCorrection {
 SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
                                          const eval::Trajectory& trajectory,
                                          const std::vector<Eigen::Matrix3d>& position_covariances,
-                                         const Eigen::Vector3d& join_shift_G = Eigen::Vector3d::Zero());
+                                         const Eigen::Vector3d& join_shift_G = Eigen::Vector3d::Zero(),
+                                         const fusion::SpanSmootherOptions& options = {});
 
 }  // namespace livgo::pipeline

@@ -27,6 +27,10 @@ void MapOutputOptions::bind(ConfigSection& s) {
   s.field("max_points", max_points, "cap on map.ply points");
   s.field("smooth_bootstrap", smooth_bootstrap,
           "before the georeference, follow the bootstrap's GNSS where the odometry was weak");
+  s.field("bootstrap_fix_noise_m", bootstrap_span.fix_noise_m,
+          "the bootstrap's GNSS positions' error from epoch to epoch, m");
+  s.field("bootstrap_fix_bias_walk_m", bootstrap_span.fix_bias_walk_m_per_sqrt_s,
+          "how fast their slow error moves, m/sqrt(s); negative: white at their own sigma");
 }
 
 MapOptions load_map_options(const std::string& path, const std::vector<std::string>& overrides) {
@@ -436,7 +440,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     SpanCorrection bootstrap_span;
     if (options.output.smooth_bootstrap) {
       bootstrap_span = bootstrap_span_correction(g, trajectory, position_covariances,
-                                                 smoothing.first_change_G);
+                                                 smoothing.first_change_G, options.output.bootstrap_span);
     }
     eval::Trajectory enu;
     enu.enu_origin = g.enu_origin;

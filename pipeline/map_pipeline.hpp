@@ -25,6 +25,7 @@
 #include "core/config.hpp"
 #include "core/progress.hpp"
 #include "estimator/estimator.hpp"
+#include "estimator/fusion/bootstrap_smoother.hpp"
 #include "ingest/merged_stream.hpp"
 
 namespace livgo::pipeline {
@@ -36,6 +37,7 @@ struct MapOutputOptions {
   // The span before the georeference follows the bootstrap's GNSS positions where the
   // odometry's own uncertainty grew (fusion/bootstrap_smoother.hpp); false: E_T_G alone.
   bool smooth_bootstrap = true;
+  fusion::SpanSmootherOptions bootstrap_span;  // how the span reads the GNSS-only positions
   void bind(ConfigSection& s);
 };
 

@@ -1,14 +1,30 @@
 #include "estimator/fusion/bootstrap_smoother.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 
 namespace livgo::fusion {
+namespace {
+
+using Vec2 = Eigen::Vector2d;  // per axis: the correction, the fixes' slow error
+using Mat2 = Eigen::Matrix2d;
+
+void update(Vec2& x, Mat2& P, const Eigen::RowVector2d& h, double z, double r) {
+  const double s = h * P * h.transpose() + r;
+  const Vec2 k = P * h.transpose() / s;
+  x += k * (z - h * x);
+  P -= k * h * P;
+  P = 0.5 * (P + P.transpose());
+}
+
+}  // namespace
 
 std::vector<Eigen::Vector3d> smooth_span_corrections(const std::vector<SpanNode>& nodes,
                                                      const std::vector<SpanFix>& fixes,
                                                      const Eigen::Vector3d& end_correction,
-                                                     double end_variance, double max_gap_s) {
+                                                     double end_variance, double max_gap_s,
+                                                     const SpanSmootherOptions& options) {
   const size_t n = nodes.size();
   std::vector<Eigen::Vector3d> out(n, end_correction);
   if (n == 0) return out;
@@ -21,32 +37,52 @@ std::vector<Eigen::Vector3d> smooth_span_corrections(const std::vector<SpanNode>
     if (k == n || (k > 0 && f.t_s - nodes[k - 1].t_s < nodes[k].t_s - f.t_s)) --k;
     if (std::abs(nodes[k].t_s - f.t_s) <= max_gap_s) at[k].push_back(&f);
   }
-  // Unknown at the start: the fixes and the end decide.
+  const bool slow_error = options.fix_bias_walk_m_per_sqrt_s >= 0.0;
+  const double walk2 = slow_error ? options.fix_bias_walk_m_per_sqrt_s * options.fix_bias_walk_m_per_sqrt_s : 0.0;
+  const double noise2 = options.fix_noise_m * options.fix_noise_m;
+  // The correction and the fixes' slow error are unknown at the start: the fixes give their
+  // sum, the end the correction.
   constexpr double kFree = 1e6;
-  std::vector<double> xf(n), pf(n), xp(n), pp(n);
+  const Eigen::RowVector2d fix_row(1.0, slow_error ? 1.0 : 0.0), end_row(1.0, 0.0);
+  std::vector<Vec2> xf(n), xp(n);
+  std::vector<Mat2> pf(n), pp(n);
   for (int axis = 0; axis < 3; ++axis) {
-    double x = 0.0, p = kFree;
-    auto update = [&](double z, double r) {
-      const double k = p / (p + r);
-      x += k * (z - x);
-      p *= 1.0 - k;
-    };
+    Vec2 x = Vec2::Zero();
+    Mat2 P = Mat2::Zero();
+    P(0, 0) = kFree;
+    double last_fix_variance = -1.0;  // none yet: the slow error is zero until the first fix
     for (size_t k = 0; k < n; ++k) {
-      if (k > 0) p += std::max(0.0, nodes[k].drift_variance[axis]);
+      if (k > 0) {
+        P(0, 0) += std::max(0.0, nodes[k].drift_variance[axis]);
+        if (last_fix_variance >= 0.0) P(1, 1) += walk2 * (nodes[k].t_s - nodes[k - 1].t_s);
+      }
+      if (slow_error) {
+        for (const SpanFix* f : at[k]) {
+          const double v = f->variance[axis];
+          P(1, 1) += last_fix_variance < 0.0 ? kFree : std::max(0.0, v - last_fix_variance);
+          last_fix_variance = v;
+        }
+      } else if (!at[k].empty()) {
+        last_fix_variance = 0.0;
+      }
       xp[k] = x;
-      pp[k] = p;
-      for (const SpanFix* f : at[k]) update(f->misfit[axis], std::max(1e-6, f->variance[axis]));
-      if (k + 1 == n) update(end_correction[axis], std::max(1e-12, end_variance));
+      pp[k] = P;
+      for (const SpanFix* f : at[k]) {
+        const double own = std::max(1e-6, f->variance[axis]);
+        update(x, P, fix_row, f->misfit[axis], slow_error ? std::max(1e-6, std::min(own, noise2)) : own);
+      }
+      if (k + 1 == n) update(x, P, end_row, end_correction[axis], std::max(1e-12, end_variance));
       xf[k] = x;
-      pf[k] = p;
+      pf[k] = P;
     }
-    // Backward pass; a node with no growth after it shares its successor's correction.
-    double xs = xf[n - 1];
-    out[n - 1][axis] = xs;
+    // Backward pass (the transition is the identity); the pseudo-inverse, because a node with
+    // no growth after it has a singular prediction and shares its successor's correction.
+    Vec2 xs = xf[n - 1];
+    out[n - 1][axis] = xs[0];
     for (size_t k = n - 1; k-- > 0;) {
-      const double gain = pp[k + 1] > 0.0 ? pf[k] / pp[k + 1] : 1.0;
+      const Mat2 gain = pf[k] * pp[k + 1].completeOrthogonalDecomposition().pseudoInverse();
       xs = xf[k] + gain * (xs - xp[k + 1]);
-      out[k][axis] = xs;
+      out[k][axis] = xs[0];
     }
   }
   return out;

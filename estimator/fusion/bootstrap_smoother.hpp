@@ -8,6 +8,13 @@
 // variance (nothing where the LiDAR holds the pose, metres where it dead-reckons), it observes
 // the GNSS positions' misfits, and it ends at the correction the state itself got at the
 // georeference (condition_on_fix), so that the span joins what follows.
+//
+// A GNSS-only position's error is mostly slow (code multipath, atmosphere: decimetres that
+// move over tens of seconds) with little epoch-to-epoch noise (the filter's Doppler and TDCP):
+// a misfit observes the correction plus a slowly walking bias, per axis, whose level the fixes
+// leave to the end's join (it is what the GNSS-only filter is off by). Treated as white, at
+// the filter's metre-level sigma, the fixes could only average over seconds and the odometry's
+// dead-reckoned wobble passed through (open field: 0.6 m in 2 s).
 #include <Eigen/Core>
 #include <vector>
 
@@ -26,11 +33,21 @@ struct SpanFix {
   Eigen::Vector3d variance = Eigen::Vector3d::Ones();  // of the GNSS position, per axis, m^2
 };
 
+struct SpanSmootherOptions {
+  // The fixes' error from epoch to epoch (white), m; never more than the fix's own sigma.
+  double fix_noise_m = 0.05;
+  // How fast their slow error moves, m/sqrt(s); a fix whose variance grew (the GNSS filter
+  // re-initialised, a gap) frees the slow error by that growth too. Negative: no slow part,
+  // each fix white at its own variance (the first version).
+  double fix_bias_walk_m_per_sqrt_s = 0.03;
+};
+
 // One correction per node. A fix counts at the node nearest in time, when within `max_gap_s`.
 // `end_correction` (variance `end_variance`) applies at the last node.
 std::vector<Eigen::Vector3d> smooth_span_corrections(const std::vector<SpanNode>& nodes,
                                                      const std::vector<SpanFix>& fixes,
                                                      const Eigen::Vector3d& end_correction,
-                                                     double end_variance, double max_gap_s);
+                                                     double end_variance, double max_gap_s,
+                                                     const SpanSmootherOptions& options = {});
 
 }  // namespace livgo::fusion

@@ -42,6 +42,15 @@ std::vector<SpanFix> fixes_on(const std::vector<SpanNode>& nodes, Truth truth, d
 
 const Eigen::Vector3d kEnd(0.2, -0.1, 0.05);
 
+// The fixes below are the truth plus 0.1 m of white noise, no slow error.
+SpanSmootherOptions white_fixes() {
+  SpanSmootherOptions o;
+  o.fix_noise_m = 0.1;
+  o.fix_bias_walk_m_per_sqrt_s = -1.0;
+  return o;
+}
+const SpanSmootherOptions kWhiteFixes = white_fixes();
+
 TEST(BootstrapSmoother, NoGrowthMeansOneConstantCorrection) {
   const auto nodes = nodes_over(10.0, [](double) { return 0.0; });
   const auto fixes = fixes_on(
@@ -57,7 +66,7 @@ TEST(BootstrapSmoother, DeadReckoningFollowsTheGnss) {
   auto truth = [](double t) { return Eigen::Vector3d(0.01 * t * t, -0.05 * t, 0.0); };
   const auto fixes = fixes_on(nodes, truth, 0.1, 2);
   const Eigen::Vector3d end = truth(10.0);
-  const auto c = smooth_span_corrections(nodes, fixes, end, 1e-4, 0.05);
+  const auto c = smooth_span_corrections(nodes, fixes, end, 1e-4, 0.05, kWhiteFixes);
   double sum = 0.0;
   for (size_t k = 0; k < nodes.size(); ++k) {
     sum += (c[k] - truth(nodes[k].t_s - 100.0)).squaredNorm();
@@ -72,7 +81,7 @@ TEST(BootstrapSmoother, OnlyTheWeakPartMoves) {
   const auto nodes = nodes_over(10.0, [](double t) { return t < 5.0 ? 0.01 : 0.0; });
   auto truth = [](double t) { return Eigen::Vector3d(t < 5.0 ? 0.5 - 0.1 * t : 0.0, 0.0, 0.0); };
   const auto fixes = fixes_on(nodes, truth, 0.1, 3);
-  const auto c = smooth_span_corrections(nodes, fixes, Eigen::Vector3d::Zero(), 1e-6, 0.05);
+  const auto c = smooth_span_corrections(nodes, fixes, Eigen::Vector3d::Zero(), 1e-6, 0.05, kWhiteFixes);
   for (size_t k = 0; k < nodes.size(); ++k) {
     const double t = nodes[k].t_s - 100.0;
     if (t > 5.05) {
@@ -81,6 +90,46 @@ TEST(BootstrapSmoother, OnlyTheWeakPartMoves) {
       EXPECT_NEAR(c[k].x(), 0.5 - 0.1 * t, 0.12) << t;
     }
   }
+}
+
+// The odometry dead-reckons with a wobble (the open field's flat ground: 0.5 m over 1.5 s); the
+// GNSS-only positions are off by a slow error (decimetres, moving by centimetres over the
+// span) with 2 cm from epoch to epoch, and report the filter's metre-level sigma. The span
+// must follow the GNSS's shape, not average its fixes over seconds.
+double wobble_rms(const SpanSmootherOptions& options) {
+  const auto nodes = nodes_over(14.0, [](double) { return 0.01; });
+  auto wobble = [](double t) {
+    return Eigen::Vector3d(0.5 * std::sin(2.0 * M_PI * t / 3.0), 0.3 * std::cos(2.0 * M_PI * t / 4.0), 0.0);
+  };
+  auto slow = [](double t) { return Eigen::Vector3d(0.4 + 0.003 * t, -0.3, 0.2 - 0.002 * t); };
+  auto fixes = fixes_on(nodes, [&](double t) { return Eigen::Vector3d(wobble(t) + slow(t)); }, 0.02, 4);
+  for (auto& f : fixes) f.variance = Eigen::Vector3d(2.5, 2.5, 16.0);
+  const auto c = smooth_span_corrections(nodes, fixes, wobble(14.0), 1e-4, 0.05, options);
+  double sum = 0.0;
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    sum += (c[k] - wobble(nodes[k].t_s - 100.0)).squaredNorm();
+  }
+  return std::sqrt(sum / static_cast<double>(nodes.size()));
+}
+
+TEST(BootstrapSmoother, ASlowGnssErrorLetsTheSpanFollowTheGnsssShape) {
+  EXPECT_LT(wobble_rms(SpanSmootherOptions{}), 0.06);
+  // Each fix white at its own sigma (the first version): the wobble stays.
+  SpanSmootherOptions white;
+  white.fix_bias_walk_m_per_sqrt_s = -1.0;
+  EXPECT_GT(wobble_rms(white), 0.15);
+}
+
+TEST(BootstrapSmoother, AFixWhoseVarianceJumpsFreesTheSlowError) {
+  // The GNSS filter re-initialises at 5 s: its error jumps by a metre and its variance grows.
+  // The odometry is right (the true correction is 0) but weak enough to follow a jump.
+  const auto nodes = nodes_over(10.0, [](double) { return 0.01; });
+  auto fixes = fixes_on(
+      nodes, [](double t) { return Eigen::Vector3d(t < 5.0 ? 1.0 : 0.0, 0.0, 0.0); }, 0.02, 5);
+  for (auto& f : fixes) f.variance = Eigen::Vector3d::Constant(f.t_s < 105.0 ? 0.5 : 4.0);
+  const auto c = smooth_span_corrections(nodes, fixes, Eigen::Vector3d::Zero(), 1e-6, 0.05);
+  // Within the fixes' 2 cm noise and the slow error's level at the end; the metre stays out.
+  for (size_t k = 0; k < nodes.size(); ++k) EXPECT_LT(c[k].x(), 0.15) << nodes[k].t_s;
 }
 
 TEST(BootstrapSmoother, FixesAwayFromEveryFrameAreIgnored) {
