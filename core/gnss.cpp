@@ -77,7 +77,9 @@ GnssObservation::GnssObservation()
       cn0_dbhz(kNaN),
       pseudorange_std_m(kNaN),
       carrier_phase_std_cycles(kNaN),
-      doppler_std_hz(kNaN) {}
+      doppler_std_hz(kNaN),
+      ionosphere_l1_m(kNaN),
+      ionosphere_l1_std_m(kNaN) {}
 
 double GnssObservation::wavelength_m() const {
   return frequency_hz > 0.0 ? kSpeedOfLight / frequency_hz : kNaN;

@@ -60,6 +60,11 @@ struct GnssObservation {
   double pseudorange_std_m;
   double carrier_phase_std_cycles;
   double doppler_std_hz;
+  // Not measured: the satellite's slant ionospheric delay referred to GPS L1 (scale by
+  // (f_L1/f)^2) and its sigma, m, where a second frequency's carrier levelled it
+  // (estimator/gnss/ionosphere_leveller.hpp); NaN otherwise.
+  double ionosphere_l1_m;
+  double ionosphere_l1_std_m;
 
   GnssObservation();
   std::string code_string() const { return std::string(code.begin(), code.end()); }

@@ -3,7 +3,7 @@
 # LiDAR-inertial core; the core links it for the tightly coupled fusion (fusion/).
 livgo_add_library(livgo_gnss
   SOURCES gnss/satellite_geometry.cpp gnss/measurement_models.cpp gnss/integrity.cpp gnss/spp.cpp
-          gnss/gnss_filter.cpp gnss/gnss_solver.cpp
+          gnss/gnss_filter.cpp gnss/gnss_solver.cpp gnss/ionosphere_leveller.cpp
   DEPS livgo_core livgo_rtklib livgo_geodesy)
 
 # The filter: no file or network I/O, no PCL/ROS types (DESIGN.md "Estimator").

@@ -110,12 +110,14 @@ void Estimator::set_navigation(rtk::Navigation navigation) {
   if (gnss_) gnss_->set_navigation(std::move(navigation));
 }
 
-void Estimator::feed_gnss(const GnssEpoch& epoch) {
+void Estimator::feed_gnss(const GnssEpoch& raw_epoch) {
   if (!gnss_) return;
   if (!initialized_) {
     drop("gnss: before IMU initialisation");
     return;
   }
+  GnssEpoch epoch = raw_epoch;
+  gnss_->level_ionosphere(epoch);
   if (!gnss_->georeferenced()) {
     // Bootstrap: the epoch only needs the LIVO history, not the filter at its time.
     if (gnss_->add_bootstrap_epoch(epoch, state_.gravity)) {

@@ -125,6 +125,7 @@ void GnssFusionOptions::bind(ConfigSection& s) {
           "(0: lidar_update.min_information)");
   s.section("spp", spp);
   s.section("bootstrap_filter", bootstrap_filter);
+  s.section("levelled_ionosphere", levelled_ionosphere);
   s.section("time_calibration", time_calibration);
   s.section("alignment", alignment);
   s.section("lever_arm_calibration", lever_arm_calibration);
@@ -139,6 +140,7 @@ GnssFusion::GnssFusion(GnssFusionOptions options, Eigen::Vector3d lever_arm_gues
       navigation_(std::make_unique<rtk::Navigation>()),
       lever_arm_calibration_(options_.lever_arm_calibration),
       slips_(options_.bootstrap_filter.cycle_slip) {
+  ionosphere_leveller_ = gnss::IonosphereLeveller(options_.levelled_ionosphere);
   // The filters keep a reference to the navigation set: it stays this object, reassigned.
   bootstrap_filter_ =
       std::make_unique<gnss::GnssFilter>(*navigation_, options_.spp, options_.bootstrap_filter);
@@ -225,6 +227,10 @@ std::optional<LivoSample> GnssFusion::livo_at(Time t) const {
   s.v = (1.0 - w) * a.v + w * b.v;
   s.omega = (1.0 - w) * a.omega + w * b.omega;
   return s;
+}
+
+void GnssFusion::level_ionosphere(GnssEpoch& epoch) {
+  ionosphere_leveller_.annotate(epoch, navigation());
 }
 
 bool GnssFusion::add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector3d& gravity_G) {
@@ -728,9 +734,8 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
     const gnss::AtmosphereDelays atmosphere = gnss::atmosphere_delays(
         klobuchar, epoch.t, antenna.position, look, options_.spp.atmosphere);
     if (options_.use_pseudorange) {
-      const double variance =
-          gnss::code_variance(options_.spp, s.code, *satellite, look.elevation_rad, atmosphere);
-      if (auto term = gnss::make_pseudorange_term(s.code, *satellite, atmosphere, variance)) {
+      if (auto term = gnss::pseudorange_term(options_.spp, s.code, *satellite, look.elevation_rad,
+                                             atmosphere)) {
         GnssRow row;
         row.type = RowType::pseudorange;
         row.sat = s.sat;

@@ -34,6 +34,7 @@
 #include "estimator/fusion/lever_arm_calibration.hpp"
 #include "estimator/fusion/time_calibration.hpp"
 #include "estimator/gnss/gnss_filter.hpp"
+#include "estimator/gnss/ionosphere_leveller.hpp"
 #include "estimator/gnss/spp.hpp"
 
 namespace livgo::fusion {
@@ -146,6 +147,10 @@ struct GnssFusionOptions {
 
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
   gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
+  // Every epoch, before anything else: single-frequency codes corrected by the ionosphere the
+  // second frequency's carrier levels (on the simulator's logs ENU 0.92 -> 0.56 m on campus,
+  // 0.64 -> 0.40 urban, 0.42 -> 0.32 UAV; README "GNSS fusion").
+  gnss::IonosphereLevellerOptions levelled_ionosphere = gnss::enabled_leveller_options();
   TimeCalibrationOptions time_calibration;
   AlignmentOptions alignment;
   LeverArmCalibrationOptions lever_arm_calibration;  // reported, not used by the updates
@@ -231,6 +236,9 @@ class GnssFusion {
   // filter; then an initialisation is attempted when due, with `gravity_G` the filter's
   // gravity. Returns true when this call georeferenced the run.
   void add_livo(const LivoSample& sample);
+  // Every epoch first, in arrival order: the carrier-levelled ionosphere written into its
+  // observations (gnss/ionosphere_leveller.hpp; nothing when levelled_ionosphere is off).
+  void level_ionosphere(GnssEpoch& epoch);
   bool add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector3d& gravity_G);
 
   // Right after the georeference: the state conditioned on the bootstrap's newest GNSS-only
@@ -324,6 +332,8 @@ class GnssFusion {
   bool navigation_dirty_ = true;
   bool navigation_fixed_ = false;  // set_navigation was called
   std::unique_ptr<rtk::Navigation> navigation_;
+
+  gnss::IonosphereLeveller ionosphere_leveller_;
 
   // Bootstrap.
   std::unique_ptr<gnss::GnssFilter> bootstrap_filter_;

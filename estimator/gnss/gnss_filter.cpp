@@ -559,9 +559,8 @@ std::vector<GnssFilter::Candidate> GnssFilter::candidates(const GnssEpoch& epoch
       }
     }
     if (c.usable) {
-      const double variance =
-          code_variance(spp_options_, s.code, *satellite, c.look.elevation_rad, c.atmosphere);
-      c.pseudorange = make_pseudorange_term(s.code, *satellite, c.atmosphere, variance);
+      c.pseudorange =
+          pseudorange_term(spp_options_, s.code, *satellite, c.look.elevation_rad, c.atmosphere);
       if (!c.pseudorange) {
         c.usable = false;
         report.outcome.fill(Outcome::unavailable);

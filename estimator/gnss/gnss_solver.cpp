@@ -51,6 +51,7 @@ void GnssSolverOptions::bind(ConfigSection& s) {
           "iono-free pseudoranges: auto = when civil signals are tracked on a second frequency");
   s.section("spp", spp);
   s.section("filter", filter);
+  s.section("levelled_ionosphere", levelled_ionosphere);
 }
 
 GnssSolution solution_from_spp(const SppSolution& spp) {
@@ -165,10 +166,12 @@ GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
        (options.spp.iono_free || tracks_civil_second_frequency(observations.epochs)));
   summary.iono_free = spp_options.iono_free;
   GnssFilter filter(navigation, spp_options, options.filter);
+  IonosphereLeveller leveller(options.levelled_ionosphere);
   std::map<std::string, int> failures;  // epochs without a solution, by status
   for (size_t i = 0; i < n; ++i) {
     if (cancel) cancel->throw_if_cancelled();
-    const GnssEpoch& epoch = observations.epochs[i];
+    GnssEpoch epoch = observations.epochs[i];
+    leveller.annotate(epoch, navigation);
     GnssSolution solution;
     if (options.mode == SolveMode::spp) {
       solution = solution_from_spp(solve_spp(epoch, navigation, spp_options));

@@ -14,6 +14,7 @@
 #include "core/rtklib/rtklib_adapter.hpp"
 #include "core/time.hpp"
 #include "estimator/gnss/gnss_filter.hpp"
+#include "estimator/gnss/ionosphere_leveller.hpp"
 #include "estimator/gnss/spp.hpp"
 
 namespace livgo::gnss {
@@ -42,6 +43,7 @@ struct GnssSolverOptions {
   IonoFreeChoice iono_free = IonoFreeChoice::automatic;
   SppOptions spp;            // screening of both modes
   GnssFilterOptions filter;  // filter mode only
+  IonosphereLevellerOptions levelled_ionosphere;  // single-frequency codes only
   void bind(ConfigSection& s);
 };
 

@@ -55,6 +55,8 @@ std::optional<CodeMeasurement> code_measurement(const GnssObservation& observati
   out.iono_scale = rtk::iono_scale_from_l1(f);
   out.code_bias_m = rtk::satellite_code_bias_m(navigation, observation.sat, observation.code);
   out.cn0_dbhz = observation.cn0_dbhz;
+  out.levelled_ionosphere_l1_m = observation.ionosphere_l1_m;
+  out.levelled_ionosphere_l1_std_m = observation.ionosphere_l1_std_m;
   return out;
 }
 
@@ -79,6 +81,8 @@ std::optional<CodeMeasurement> iono_free_code(const GnssObservation& first,
   out.pseudorange_m = k.a1 * a->pseudorange_m - k.a2 * b->pseudorange_m;
   out.code_bias_m = k.a1 * a->code_bias_m - k.a2 * b->code_bias_m;
   out.iono_scale = 0.0;
+  out.levelled_ionosphere_l1_m = std::numeric_limits<double>::quiet_NaN();
+  out.levelled_ionosphere_l1_std_m = std::numeric_limits<double>::quiet_NaN();
   out.cn0_dbhz = weaker_cn0(a->cn0_dbhz, b->cn0_dbhz);
   out.noise_factor = std::hypot(k.a1, k.a2);
   return out;
@@ -103,6 +107,22 @@ AtmosphereDelays atmosphere_delays(const rtk::KlobucharParameters& klobuchar, Ti
   if (options.ionosphere) {
     out.ionosphere_l1_m = rtk::klobuchar_delay_l1_m(klobuchar, t, receiver_ecef, look);
   }
+  return out;
+}
+
+IonosphereCorrection ionosphere_correction(const CodeMeasurement& code,
+                                           const AtmosphereDelays& atmosphere,
+                                           double klobuchar_error_fraction) {
+  IonosphereCorrection out;
+  if (code.iono_free || code.iono_scale == 0.0) return out;
+  out.delay_l1_m = atmosphere.ionosphere_l1_m;
+  out.sigma_l1_m = std::abs(klobuchar_error_fraction * atmosphere.ionosphere_l1_m);
+  const double m = code.levelled_ionosphere_l1_m, m_sigma = code.levelled_ionosphere_l1_std_m;
+  if (!std::isfinite(m) || !(m_sigma > 0.0)) return out;
+  if (!(out.sigma_l1_m > 0.0)) return IonosphereCorrection{m, m_sigma};
+  const double wk = 1.0 / (out.sigma_l1_m * out.sigma_l1_m), wm = 1.0 / (m_sigma * m_sigma);
+  out.delay_l1_m = (wk * out.delay_l1_m + wm * m) / (wk + wm);
+  out.sigma_l1_m = std::sqrt(1.0 / (wk + wm));
   return out;
 }
 

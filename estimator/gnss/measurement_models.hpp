@@ -15,6 +15,7 @@
 // the lever-arm functions map a body state in a local frame G to the antenna in ECEF.
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <optional>
 
 #include "core/config.hpp"
@@ -49,6 +50,10 @@ struct CodeMeasurement {
   double code_bias_m = 0.0;   // satellite group delay contained in pseudorange_m
   double cn0_dbhz = 0.0;      // NaN when unknown; the weaker signal of a pair
   double noise_factor = 1.0;  // sigma of the measurement / sigma of one signal
+  // The observation's carrier-levelled ionosphere (GnssObservation::ionosphere_l1_m); NaN:
+  // none, the broadcast model alone.
+  double levelled_ionosphere_l1_m = std::numeric_limits<double>::quiet_NaN();
+  double levelled_ionosphere_l1_std_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 // nullopt when the pseudorange is missing or the frequency unknown (observation's own, else
@@ -90,6 +95,18 @@ struct AtmosphereDelays {
 AtmosphereDelays atmosphere_delays(const rtk::KlobucharParameters& klobuchar, Time t,
                                    const Eigen::Vector3d& receiver_ecef, const rtk::AzEl& look,
                                    const AtmosphereOptions& options);
+
+// The slant ionosphere on GPS L1 a single-frequency code measurement is corrected by, m, and
+// its sigma: Klobuchar's, whose error is `klobuchar_error_fraction` of itself, combined by
+// inverse variance with the carrier-levelled estimate where the code carries one (the
+// levelled one alone where Klobuchar is off or zero). Zero for iono-free codes.
+struct IonosphereCorrection {
+  double delay_l1_m = 0.0;
+  double sigma_l1_m = 0.0;
+};
+IonosphereCorrection ionosphere_correction(const CodeMeasurement& code,
+                                           const AtmosphereDelays& atmosphere,
+                                           double klobuchar_error_fraction);
 
 // ---------------------------------------------------------------------------------------
 // Pseudorange

@@ -149,10 +149,6 @@ double weighted_ssr(const Eigen::VectorXd& residual, const Eigen::VectorXd& vari
   return residual.cwiseAbs2().cwiseQuotient(variance).sum();
 }
 
-double code_variance(const Context& ctx, const Candidate& c, double elevation_rad,
-                     const AtmosphereDelays& atmosphere) {
-  return code_variance(ctx.options, c.code, c.satellite, elevation_rad, atmosphere);
-}
 
 // Pseudorange rows of the active candidates at one linearisation point; candidates below the
 // elevation mask go to `masked`.
@@ -177,9 +173,8 @@ std::vector<Row> pseudorange_rows(const std::vector<Candidate>& candidates,
         near_surface
             ? atmosphere_delays(ctx.klobuchar, ctx.t, position, look, ctx.options.atmosphere)
             : AtmosphereDelays{};
-    const double variance = code_variance(ctx, c, look.elevation_rad, atmosphere);
     const std::optional<PseudorangeTerm> term =
-        make_pseudorange_term(c.code, c.satellite, atmosphere, variance);
+        pseudorange_term(ctx.options, c.code, c.satellite, look.elevation_rad, atmosphere);
     if (!term) continue;
     const PseudorangeLinearization lin = linearize_pseudorange(*term, position, clock);
     Row row;
@@ -663,10 +658,23 @@ double code_variance(const SppOptions& o, const CodeMeasurement& code,
   const double measurement = measurement_variance(o.noise, Observable::code, code.sat.system,
                                                   elevation_rad, code.cn0_dbhz) *
                              code.noise_factor * code.noise_factor;
-  const double iono = o.iono_error_fraction * code.iono_scale * atmosphere.ionosphere_l1_m;
+  const double iono =
+      code.iono_scale * ionosphere_correction(code, atmosphere, o.iono_error_fraction).sigma_l1_m;
   const double tropo = o.tropo_error_zenith_m / (std::sin(elevation_rad) + 0.1);
   return measurement + satellite.state.variance_m2 + o.code_bias_sigma_m * o.code_bias_sigma_m +
          iono * iono + (o.atmosphere.troposphere ? tropo * tropo : 0.0);
+}
+
+std::optional<PseudorangeTerm> pseudorange_term(const SppOptions& options,
+                                                const CodeMeasurement& code,
+                                                const SatelliteAtTransmission& satellite,
+                                                double elevation_rad,
+                                                const AtmosphereDelays& atmosphere) {
+  AtmosphereDelays corrected = atmosphere;
+  corrected.ionosphere_l1_m =
+      ionosphere_correction(code, atmosphere, options.iono_error_fraction).delay_l1_m;
+  return make_pseudorange_term(code, satellite, corrected,
+                               code_variance(options, code, satellite, elevation_rad, atmosphere));
 }
 
 }  // namespace livgo::gnss

@@ -142,15 +142,24 @@ struct SppSolution {
   const SppSatellite* find(SatelliteId sat) const;
 };
 
-// One epoch. `initial_position` (ECEF) speeds up convergence and lets the elevation mask act
-// from the first iteration; without it the solver starts at the earth's centre.
 // The variance SPP weights a pseudorange with (RTKLIB varerr + the pntpos extras): noise
-// model, ephemeris (URA), group delay, and the broadcast ionosphere and troposphere models'
-// errors. The filters use the same.
+// model, ephemeris (URA), group delay, and the ionosphere's (ionosphere_correction: the
+// broadcast model's, or less with a levelled estimate) and troposphere model's errors. The
+// filters use the same.
 double code_variance(const SppOptions& options, const CodeMeasurement& code,
                      const SatelliteAtTransmission& satellite, double elevation_rad,
                      const AtmosphereDelays& atmosphere);
 
+// The pseudorange term every solver stacks: `atmosphere`'s delays with the ionosphere of
+// ionosphere_correction, weighted by code_variance.
+std::optional<PseudorangeTerm> pseudorange_term(const SppOptions& options,
+                                                const CodeMeasurement& code,
+                                                const SatelliteAtTransmission& satellite,
+                                                double elevation_rad,
+                                                const AtmosphereDelays& atmosphere);
+
+// One epoch. `initial_position` (ECEF) speeds up convergence and lets the elevation mask act
+// from the first iteration; without it the solver starts at the earth's centre.
 SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
                       const SppOptions& options,
                       const std::optional<Eigen::Vector3d>& initial_position = std::nullopt);

@@ -3,7 +3,7 @@ livgo_add_test(lidar_tests SOURCES voxel_map_test.cpp lidar_test.cpp flat_tables
   DEPS livgo_estimator)
 livgo_add_test(gnss_tests SOURCES gnss_models_test.cpp gnss_spp_test.cpp
   DEPS livgo_gnss livgo_sim)
-livgo_add_test(gnss_filter_tests SOURCES gnss_filter_test.cpp DEPS livgo_gnss livgo_sim)
+livgo_add_test(gnss_filter_tests SOURCES gnss_filter_test.cpp ionosphere_leveller_test.cpp DEPS livgo_gnss livgo_sim)
 livgo_add_test(fusion_tests SOURCES time_calibration_test.cpp lever_arm_calibration_test.cpp enu_alignment_test.cpp bootstrap_smoother_test.cpp gnss_update_model_test.cpp
   DEPS livgo_estimator)
 # NLOS scored per satellite on a simulated street canyon: a 120 s GNSS-only urban log (no LiDAR,

@@ -1,0 +1,125 @@
+#include "estimator/gnss/ionosphere_leveller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/rtklib/atmosphere.hpp"
+#include "estimator/gnss/measurement_models.hpp"
+
+namespace livgo::gnss {
+
+void IonosphereLevellerOptions::bind(ConfigSection& s) {
+  s.field("enable", enable,
+          "correct single-frequency codes by the ionosphere a second frequency's carrier levels");
+  s.field("signals", signals, "first signal of the pair, in order of preference (G1C, ...)");
+  s.field("second_signals", second_signals, "second signal of the pair, on another frequency");
+  s.field("max_gap_s", max_gap_s, "a longer gap starts a new arc, s");
+  s.field("slip_m", slip_m, "a geometry-free phase step beyond this starts a new arc, m");
+  s.field("correlation_s", correlation_s, "code errors' correlation time, s");
+  s.field("min_epochs", min_epochs, "epochs of an arc before it gives an estimate");
+  s.field("min_spread_m", min_spread_m, "floor of the code-minus-phase spread, m");
+}
+
+namespace {
+
+bool is_signal(const GnssObservation& o, const std::string& name) {
+  return name.size() == 3 && system_letter(o.sat.system) == name[0] && o.code[0] == name[1] &&
+         o.code[1] == name[2];
+}
+
+// Code and phase of one signal, group delay removed, in metres.
+struct Signal {
+  const GnssObservation* observation = nullptr;
+  double frequency_hz = 0.0;
+  double code_m = 0.0;
+  double phase_m = 0.0;
+};
+
+std::optional<Signal> usable(const GnssObservation& o, const rtk::Navigation& navigation) {
+  if (!std::isfinite(o.carrier_phase_cycles) || o.carrier_phase_cycles == 0.0) return std::nullopt;
+  const std::optional<CodeMeasurement> code = code_measurement(o, navigation);
+  if (!code) return std::nullopt;
+  Signal s;
+  s.observation = &o;
+  s.frequency_hz = code->frequency_hz;
+  s.code_m = code->pseudorange_m - code->code_bias_m;
+  s.phase_m = o.carrier_phase_cycles * kSpeedOfLight / code->frequency_hz;
+  return s;
+}
+
+std::optional<Signal> pick(const std::vector<const GnssObservation*>& observations,
+                           const std::vector<std::string>& priority,
+                           const rtk::Navigation& navigation, const Signal* other) {
+  for (const std::string& name : priority) {
+    for (const GnssObservation* o : observations) {
+      if (!is_signal(*o, name)) continue;
+      const std::optional<Signal> s = usable(*o, navigation);
+      if (s && (!other || std::abs(s->frequency_hz - other->frequency_hz) > 1e6)) return s;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+IonosphereLeveller::IonosphereLeveller(IonosphereLevellerOptions options)
+    : options_(std::move(options)) {}
+
+void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navigation) {
+  if (!options_.enable) return;
+  if (last_epoch_ && !(*last_epoch_ < epoch.t)) return;
+  last_epoch_ = epoch.t;
+  std::map<SatelliteId, std::vector<const GnssObservation*>> by_satellite;
+  for (const GnssObservation& o : epoch.observations) by_satellite[o.sat].push_back(&o);
+  std::map<SatelliteId, std::pair<double, double>> estimates;  // L1 delay, sigma
+  for (const auto& [sat, observations] : by_satellite) {
+    const std::optional<Signal> a = pick(observations, options_.signals, navigation, nullptr);
+    const std::optional<Signal> b =
+        a ? pick(observations, options_.second_signals, navigation, &*a) : std::nullopt;
+    if (!a || !b) {
+      arcs_.erase(sat);
+      continue;
+    }
+    const double gf_phase = a->phase_m - b->phase_m;
+    const double gf_code = b->code_m - a->code_m;
+    const double d = gf_code - gf_phase;
+    Arc& arc = arcs_[sat];
+    const bool lost_lock = (a->observation->lli & 1) || (b->observation->lli & 1);
+    const bool restart = arc.n == 0 || arc.first != a->observation->code ||
+                         arc.second != b->observation->code || lost_lock ||
+                         diff_seconds(epoch.t, arc.last) > options_.max_gap_s ||
+                         std::abs(gf_phase - arc.last_gf_phase_m) > options_.slip_m;
+    if (restart) {
+      arc = Arc{};
+      arc.first = a->observation->code;
+      arc.second = b->observation->code;
+      arc.start = epoch.t;
+      ++arcs_started_;
+    }
+    arc.last = epoch.t;
+    arc.last_gf_phase_m = gf_phase;
+    ++arc.n;
+    const double delta = d - arc.mean;
+    arc.mean += delta / arc.n;
+    arc.m2 += delta * (d - arc.mean);
+    if (arc.n < std::max(2, options_.min_epochs)) continue;
+    const double gamma_minus_1 =
+        (a->frequency_hz * a->frequency_hz) / (b->frequency_hz * b->frequency_hz) - 1.0;
+    const double spread = std::max(options_.min_spread_m, std::sqrt(arc.m2 / (arc.n - 1)));
+    const double independent =
+        std::min<double>(arc.n, 1.0 + diff_seconds(epoch.t, arc.start) /
+                                          std::max(1e-3, options_.correlation_s));
+    const double on_first = (gf_phase + arc.mean) / gamma_minus_1;
+    const double sigma_on_first = spread / std::sqrt(independent) / std::abs(gamma_minus_1);
+    const double to_l1 = 1.0 / rtk::iono_scale_from_l1(a->frequency_hz);
+    estimates[sat] = {on_first * to_l1, sigma_on_first * to_l1};
+  }
+  for (GnssObservation& o : epoch.observations) {
+    const auto it = estimates.find(o.sat);
+    if (it == estimates.end()) continue;
+    o.ionosphere_l1_m = it->second.first;
+    o.ionosphere_l1_std_m = it->second.second;
+  }
+}
+
+}  // namespace livgo::gnss

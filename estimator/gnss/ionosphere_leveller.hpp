@@ -1,0 +1,84 @@
+#pragma once
+// The ionosphere from a second frequency without the iono-free combination's noise: the
+// geometry-free carrier phase (lambda1 phi1 - lambda2 phi2) follows the slant ionosphere's
+// changes to millimetres but carries an unknown constant per arc (the ambiguities); the
+// geometry-free code (P2 - P1, group delays removed) has no constant but decimetres to metres
+// of noise and multipath. Their difference, averaged over a continuous arc, levels the phase
+// to the code:
+//
+//   (gamma - 1) I1 = GF_phase + mean_arc(GF_code - GF_phase),  gamma = (f1 / f2)^2
+//
+// (Non-dispersive errors, NLOS extra path included, cancel in both.) The estimate's sigma is
+// the spread of (GF_code - GF_phase) over sqrt of the arc's independent samples (code errors
+// are correlated over `correlation_s`). The pseudorange models then combine it with Klobuchar
+// by their variances (measurement_models.hpp ionosphere_correction): early in an arc it is the
+// broadcast model's, after tens of seconds the levelled one's. A receiver's inter-frequency
+// bias is the same for every satellite of a system and goes into its clock.
+//
+// The iono-free combination (spp.iono_free) removes the ionosphere exactly with about three
+// times one signal's code noise; on the simulator's logs, whose broadcast ionosphere is off by
+// 30 %, that was worse than Klobuchar except on the UAV flight (README, "GNSS only").
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/config.hpp"
+#include "core/gnss.hpp"
+#include "core/rtklib/rtklib_adapter.hpp"
+
+namespace livgo::gnss {
+
+// YAML section `levelled_ionosphere`.
+struct IonosphereLevellerOptions {
+  bool enable = false;
+  // Signals as spp.signals / spp.second_signals ("G1C"): the pair is the first of each list a
+  // satellite has with code and phase on two different frequencies.
+  std::vector<std::string> signals{"G1C", "G1W", "R1C", "E1C", "E1X", "C2I", "J1C"};
+  std::vector<std::string> second_signals{"G2L", "G2W", "G2X", "G5Q", "G5X", "R2C", "R2P",
+                                          "E5Q", "E5X", "E7Q", "C7I", "C6I", "J2L", "J5Q"};
+  double max_gap_s = 1.5;   // a longer gap starts a new arc
+  double slip_m = 0.04;     // a geometry-free phase step beyond this starts a new arc
+  double correlation_s = 5.0;
+  int min_epochs = 10;            // an arc gives an estimate from this many epochs on
+  // Floor of the code-minus-phase spread used for the sigma: within the first seconds of an
+  // arc the spread of correlated multipath reads low (campus seed 2 with 0.2: ATE 0.33 m,
+  // with 1.0: 0.055).
+  double min_spread_m = 1.0;
+  void bind(ConfigSection& s);
+};
+
+// The fusion's default (`gnss.levelled_ionosphere`); `gnss_solve` keeps it off by default.
+inline IonosphereLevellerOptions enabled_leveller_options() {
+  IonosphereLevellerOptions o;
+  o.enable = true;
+  return o;
+}
+
+class IonosphereLeveller {
+ public:
+  explicit IonosphereLeveller(IonosphereLevellerOptions options = {});
+
+  // Adds this epoch to each satellite's arc and writes the estimate (ionosphere_l1_m and
+  // _std_m, GPS L1 reference) into every observation of the satellites whose arc has one.
+  // Epochs not after the previous one change nothing. Needs the frequencies (GLONASS channels)
+  // and group delays of `navigation`.
+  void annotate(GnssEpoch& epoch, const rtk::Navigation& navigation);
+
+  int arcs_started() const { return arcs_started_; }
+
+ private:
+  struct Arc {
+    std::array<char, 2> first{}, second{};
+    Time last;
+    Time start;
+    double last_gf_phase_m = 0.0;
+    int n = 0;
+    double mean = 0.0, m2 = 0.0;  // of GF_code - GF_phase (Welford)
+  };
+  IonosphereLevellerOptions options_;
+  std::map<SatelliteId, Arc> arcs_;
+  std::optional<Time> last_epoch_;
+  int arcs_started_ = 0;
+};
+
+}  // namespace livgo::gnss
