@@ -114,7 +114,10 @@ std::int64_t ros_stamp_from_gpst(Time t) {
 
 struct BagWriter::Impl {
   std::string path;
-  rosbag::Bag bag;
+  // Held by pointer: a bag whose index could not be written (disk full) throws again from its
+  // own destructor, which would terminate the program; such a bag is let go, not destroyed.
+  std::unique_ptr<rosbag::Bag> owned = std::make_unique<rosbag::Bag>();
+  rosbag::Bag& bag = *owned;
   bool open = false;
   std::uint64_t count = 0;
   std::map<std::string, std::uint32_t> seq;  // per topic, as a roscpp publisher numbers them
@@ -150,6 +153,7 @@ BagWriter::BagWriter(const std::string& path, BagCompression compression)
                                   ? rosbag::compression::LZ4
                                   : rosbag::compression::Uncompressed);
   } catch (const rosbag::BagException& e) {
+    static_cast<void>(impl_->owned.release());  // see Impl::owned
     throw InputError(path, std::string("cannot open ROS bag for writing: ") + e.what());
   }
   impl_->open = true;
@@ -171,6 +175,7 @@ void BagWriter::close() {
   try {
     impl_->bag.close();
   } catch (const rosbag::BagException& e) {
+    static_cast<void>(impl_->owned.release());
     throw Error(impl_->path + ": cannot finish the ROS bag: " + e.what());
   }
 }

@@ -457,6 +457,18 @@ void GnssFusion::calibrate_lever_arm() {
   georeference_->lever_arm_from_velocity = lever_arm_calibration_.estimate(lever_arm_guess_);
 }
 
+Eigen::Vector3d GnssFusion::lever_arm_in_use() const {
+  const auto& calibration = options_.lever_arm_calibration;
+  if (!calibration.apply || !georeference_) return lever_arm_guess_;
+  const LeverArmEstimate& e = georeference_->lever_arm_from_velocity;
+  Eigen::Vector3d lever = lever_arm_guess_;
+  if (!e.ok) return lever;
+  for (int i = 0; i < 3; ++i) {
+    if (std::sqrt(std::max(0.0, e.covariance(i, i))) <= calibration.apply_max_sigma_m) lever[i] = e.lever_arm[i];
+  }
+  return lever;
+}
+
 bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   if (!options_.refine_alignment || !bootstrap_filter_) return false;
   // The GNSS-only filter runs at the sampling rate only: its cost (about as much as the
@@ -481,7 +493,7 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
   if (options_.refine_time_offset) recalibrate_time_offset(prior.t);
   if (options_.lever_arm_calibration.enable) calibrate_lever_arm();
   const AlignmentResult alignment =
-      align_to_enu(refine_samples_, prior.gravity, lever_arm_guess_, options_.alignment);
+      align_to_enu(refine_samples_, prior.gravity, lever_arm_in_use(), options_.alignment);
   if (!alignment.ok) return false;
   georeference_->alignment = alignment;
   G_to_ecef_ = gnss::local_to_ecef(alignment.E_R_G, alignment.E_p_G, *enu_);

@@ -302,6 +302,8 @@ class GnssFusion {
   bool try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss);
   // Feeds the GNSS-only filter and re-solves the alignment when due (after the georeference).
   bool refine(const GnssEpoch& epoch, const esikf::State& prior);
+  // The rig's guess, or the velocity fit's estimate (LeverArmCalibrationOptions::apply).
+  Eigen::Vector3d lever_arm_in_use() const;
   std::optional<LivoSample> livo_at(Time t) const;
   void initialize_clocks(const gnss::SppSolution& spp, esikf::State& x, esikf::Covariance& P);
   bool anchor_uncertain() const {

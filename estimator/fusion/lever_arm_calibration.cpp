@@ -13,6 +13,9 @@ void LeverArmCalibrationOptions::bind(ConfigSection& s) {
   s.field("high_pass_half_window_s", high_pass_half_window_s,
           "both velocity series minus their moving average over +- this, s");
   s.field("prior_sigma_m", prior_sigma_m, "prior around the rig's guess, m per axis");
+  s.field("apply", apply, "use the estimate in the updates once its sigmas are small enough");
+  s.field("apply_max_sigma_m", apply_max_sigma_m,
+          "an axis of the estimate is used when its sigma is below this, m");
   s.field("time_offset_sigma_s", time_offset_sigma_s,
           "prior of the residual time offset fitted alongside, s");
 }

@@ -24,6 +24,11 @@ namespace livgo::fusion {
 // YAML section `gnss.lever_arm_calibration`.
 struct LeverArmCalibrationOptions {
   bool enable = true;                   // estimate (and report in georef.json)
+  // Use the estimate in the updates and the alignment from each refinement on, per axis where
+  // its sigma is below `apply_max_sigma_m` (the others keep the guess: a car's vertical arm).
+  // Off: the rig's guess throughout, the estimate only reported.
+  bool apply = false;
+  double apply_max_sigma_m = 0.03;
   // Longer than the time calibration's 2 s: a steady turn's lever velocity lasts as long as the
   // turn (a car's few seconds, the simulated UAV's 10 s) and a short window removes it too.
   double high_pass_half_window_s = 5.0;

@@ -489,6 +489,26 @@ TEST(BagWriter, UnwritablePathIsNamed) {
   EXPECT_THROW(BagWriter("/proc/livgo_no_such_dir/out.bag"), InputError);
 }
 
+TEST(BagWriter, AFullDiskIsAnErrorNotATermination) {
+  // /dev/full takes the open and fails every write (ENOSPC): the chunk flush, the index at
+  // close and the bag's own destructor all hit it. Before, the destructor's throw terminated
+  // the program (`livgo eval suite` on a full disk).
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const Sample s;
+  for (const BagCompression compression : {BagCompression::lz4, BagCompression::none}) {
+    bool failed = false;
+    try {
+      BagWriter writer("/dev/full", compression);
+      for (int k = 0; k < 200000; ++k) writer.write_imu("/imu", s.imu, s.stamp + k * 5000000LL);
+      writer.close();
+    } catch (const Error& e) {
+      failed = true;
+      EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(failed);
+  }
+}
+
 TEST(BagWriter, RejectsBadStampsAndWritesAfterClose) {
   const fs::path dir = fresh_dir("misuse");
   BagWriter writer((dir / "a.bag").string());
