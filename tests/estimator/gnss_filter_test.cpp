@@ -753,5 +753,35 @@ TEST(GnssSolverRealData, SeptentrioAgainstSppAndRtklib) {
   }
 }
 
+TEST(GnssSolverRealData, SeptentrioL1WithTheLevelledIonosphere) {
+  // L1 codes, the ionosphere levelled by the L2/L5/E5 carriers (gnss/ionosphere_leveller):
+  // the 2024 ionosphere's 2.5 m northward Klobuchar residual goes without the iono-free
+  // combination's noise.
+  LIVGO_REQUIRE_SHARED_DATA("gnss/septentrio_static/rover.obs");
+  const std::string dir = test::shared_data("gnss/septentrio_static/");
+  const rtk::Navigation nav = rtk::read_rinex_nav({dir + "base.nav"});
+  const rtk::ObservationFile obs = rtk::read_rinex_obs(dir + "rover.obs", &nav);
+  const Eigen::Vector3d truth = read_position(dir + "rover_position.txt");
+  GnssSolverOptions options;
+  options.iono_free = IonoFreeChoice::off;
+  options.mode = SolveMode::spp;
+  const Accuracy klobuchar = accuracy(solve_gnss(obs, nav, options), truth);
+  options.levelled_ionosphere.enable = true;
+  const Accuracy spp = accuracy(solve_gnss(obs, nav, options), truth);
+  options.mode = SolveMode::filter;
+  const Accuracy filter = accuracy(solve_gnss(obs, nav, options), truth);
+  print_row("Septentrio", "livgo spp L1 levelled", spp);
+  print_row("Septentrio", "livgo filter L1 levelled", filter);
+  // Measured: spp 0.71 / 0.55 m, filter 0.95 / 0.70 m (Klobuchar: 2.52 / 0.93, 2.55 / 0.96).
+  // The filter's epoch-to-epoch displacement is 7.6 cm RMS against Klobuchar's 2.7 mm: the
+  // arcs' estimates switch on together after min_epochs (jumps of 1.08, 0.58, 0.32 m in
+  // epochs 8-10); from epoch 15 on 1.3 cm RMS, median 4 mm.
+  EXPECT_EQ(spp.epochs, 301);
+  EXPECT_LT(spp.horizontal_rms, 0.4 * klobuchar.horizontal_rms);
+  EXPECT_LT(spp.vertical_rms, klobuchar.vertical_rms);
+  EXPECT_LT(filter.horizontal_rms, 0.5 * klobuchar.horizontal_rms);
+  EXPECT_LT(filter.vertical_rms, klobuchar.vertical_rms);
+}
+
 }  // namespace
 }  // namespace livgo::gnss
