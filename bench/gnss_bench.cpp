@@ -6,11 +6,13 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <memory>
 #include <set>
 #include <string>
 
 #include "core/rtklib/rtklib_adapter.hpp"
 #include "estimator/gnss/gnss_filter.hpp"
+#include "estimator/gnss/ionosphere_leveller.hpp"
 
 namespace {
 
@@ -61,5 +63,30 @@ BENCHMARK(BM_GnssFilterEpochSeptentrio)
     ->Arg(0)
     ->Arg(30)
     ->Unit(benchmark::kMicrosecond);
+
+// The carrier-levelled ionosphere's share of an epoch (the fusion runs it on every epoch on
+// arrival): one annotate() of the whole epoch, the epoch copied outside the timing.
+void BM_IonosphereLevellerEpochSeptentrio(benchmark::State& state) {
+  if (!std::filesystem::exists(kDir + "rover.obs")) {
+    state.SkipWithError("no ../shared/data/gnss/septentrio_static");
+    return;
+  }
+  const livgo::rtk::Navigation nav = livgo::rtk::read_rinex_nav({kDir + "base.nav"});
+  const livgo::rtk::ObservationFile obs = livgo::rtk::read_rinex_obs(kDir + "rover.obs", &nav);
+  auto leveller = std::make_unique<livgo::gnss::IonosphereLeveller>(livgo::gnss::enabled_leveller_options());
+  size_t next = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (next == obs.epochs.size()) {
+      leveller = std::make_unique<livgo::gnss::IonosphereLeveller>(livgo::gnss::enabled_leveller_options());
+      next = 0;
+    }
+    livgo::GnssEpoch epoch = obs.epochs[next++];
+    state.ResumeTiming();
+    leveller->annotate(epoch, nav);
+    benchmark::DoNotOptimize(epoch.observations.data());
+  }
+}
+BENCHMARK(BM_IonosphereLevellerEpochSeptentrio)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
