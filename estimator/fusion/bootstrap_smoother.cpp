@@ -38,7 +38,8 @@ std::vector<Eigen::Vector3d> smooth_span_corrections(const std::vector<SpanNode>
     if (std::abs(nodes[k].t_s - f.t_s) <= max_gap_s) at[k].push_back(&f);
   }
   const bool slow_error = options.fix_bias_walk_m_per_sqrt_s >= 0.0;
-  const double walk2 = slow_error ? options.fix_bias_walk_m_per_sqrt_s * options.fix_bias_walk_m_per_sqrt_s : 0.0;
+  const double walk2 =
+      slow_error ? options.fix_bias_walk_m_per_sqrt_s * options.fix_bias_walk_m_per_sqrt_s : 0.0;
   const double noise2 = options.fix_noise_m * options.fix_noise_m;
   // The correction and the fixes' slow error are unknown at the start: the fixes give their
   // sum, the end the correction.
@@ -69,7 +70,8 @@ std::vector<Eigen::Vector3d> smooth_span_corrections(const std::vector<SpanNode>
       pp[k] = P;
       for (const SpanFix* f : at[k]) {
         const double own = std::max(1e-6, f->variance[axis]);
-        update(x, P, fix_row, f->misfit[axis], slow_error ? std::max(1e-6, std::min(own, noise2)) : own);
+        update(x, P, fix_row, f->misfit[axis],
+               slow_error ? std::max(1e-6, std::min(own, noise2)) : own);
       }
       if (k + 1 == n) update(x, P, end_row, end_correction[axis], std::max(1e-12, end_variance));
       xf[k] = x;

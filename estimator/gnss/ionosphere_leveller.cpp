@@ -106,9 +106,8 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
     const double gamma_minus_1 =
         (a->frequency_hz * a->frequency_hz) / (b->frequency_hz * b->frequency_hz) - 1.0;
     const double spread = std::max(options_.min_spread_m, std::sqrt(arc.m2 / (arc.n - 1)));
-    const double independent =
-        std::min<double>(arc.n, 1.0 + diff_seconds(epoch.t, arc.start) /
-                                          std::max(1e-3, options_.correlation_s));
+    const double independent = std::min<double>(
+        arc.n, 1.0 + diff_seconds(epoch.t, arc.start) / std::max(1e-3, options_.correlation_s));
     const double on_first = (gf_phase + arc.mean) / gamma_minus_1;
     const double sigma_on_first = spread / std::sqrt(independent) / std::abs(gamma_minus_1);
     const double to_l1 = 1.0 / rtk::iono_scale_from_l1(a->frequency_hz);

@@ -36,10 +36,10 @@ struct IonosphereLevellerOptions {
   std::vector<std::string> signals{"G1C", "G1W", "R1C", "E1C", "E1X", "C2I", "J1C"};
   std::vector<std::string> second_signals{"G2L", "G2W", "G2X", "G5Q", "G5X", "R2C", "R2P",
                                           "E5Q", "E5X", "E7Q", "C7I", "C6I", "J2L", "J5Q"};
-  double max_gap_s = 1.5;   // a longer gap starts a new arc
-  double slip_m = 0.04;     // a geometry-free phase step beyond this starts a new arc
+  double max_gap_s = 1.5;  // a longer gap starts a new arc
+  double slip_m = 0.04;    // a geometry-free phase step beyond this starts a new arc
   double correlation_s = 5.0;
-  int min_epochs = 10;            // an arc gives an estimate from this many epochs on
+  int min_epochs = 10;  // an arc gives an estimate from this many epochs on
   // Floor of the code-minus-phase spread used for the sigma: within the first seconds of an
   // arc the spread of correlated multipath reads low (campus seed 2 with 0.2: ATE 0.33 m,
   // with 1.0: 0.055).

@@ -149,7 +149,6 @@ double weighted_ssr(const Eigen::VectorXd& residual, const Eigen::VectorXd& vari
   return residual.cwiseAbs2().cwiseQuotient(variance).sum();
 }
 
-
 // Pseudorange rows of the active candidates at one linearisation point; candidates below the
 // elevation mask go to `masked`.
 std::vector<Row> pseudorange_rows(const std::vector<Candidate>& candidates,

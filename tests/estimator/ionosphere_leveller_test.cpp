@@ -2,6 +2,8 @@
 // observations, arcs restarted by slips, lost lock and gaps, and on the simulator's noisy
 // open-sky observations closer to the true slant delay than Klobuchar, within its own sigma;
 // and the inverse-variance combination the pseudorange models use.
+#include "estimator/gnss/ionosphere_leveller.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 
 #include "core/geodesy/enu_frame.hpp"
 #include "core/rtklib/navigation.hpp"
-#include "estimator/gnss/ionosphere_leveller.hpp"
 #include "estimator/gnss/measurement_models.hpp"
 #include "sim/gnss_constellation.hpp"
 #include "sim/gnss_simulator.hpp"
@@ -150,7 +151,8 @@ TEST(IonosphereLeveller, SimulatedOpenSkyBeatsKlobucharWithinItsOwnSigma) {
   sim::GnssConstellationOptions constellation;
   constellation.duration_s = 1800.0;
   const sim::GnssConstellation c = sim::generate_constellation(constellation);
-  auto nav = std::make_shared<rtk::Navigation>(rtk::make_navigation(c.kepler, c.glonass, c.klobuchar));
+  auto nav =
+      std::make_shared<rtk::Navigation>(rtk::make_navigation(c.kepler, c.glonass, c.klobuchar));
   const Time start = sim::constellation_epoch(constellation).add_seconds(600.0);
   sim::GnssSimOptions options;
   options.rate_hz = 1;
@@ -163,8 +165,8 @@ TEST(IonosphereLeveller, SimulatedOpenSkyBeatsKlobucharWithinItsOwnSigma) {
   double levelled2 = 0.0, klobuchar2 = 0.0, within = 0.0;
   int n = 0;
   for (int k = 0; k < 600; ++k) {
-    sim::GnssSimEpoch s = simulator.simulate(start.add_seconds(k), site.origin_ecef(),
-                                             Eigen::Vector3d::Zero());
+    sim::GnssSimEpoch s =
+        simulator.simulate(start.add_seconds(k), site.origin_ecef(), Eigen::Vector3d::Zero());
     leveller.annotate(s.epoch, *nav);
     if (k < 120) continue;  // arcs of two minutes and more
     for (const auto& truth : s.truth.satellites) {
@@ -173,7 +175,8 @@ TEST(IonosphereLeveller, SimulatedOpenSkyBeatsKlobucharWithinItsOwnSigma) {
         if (o.sat != truth.sat || !std::isfinite(o.ionosphere_l1_m)) continue;
         const double e = o.ionosphere_l1_m - truth.iono_l1_m;
         levelled2 += e * e;
-        klobuchar2 += (truth.iono_l1_model_m - truth.iono_l1_m) * (truth.iono_l1_model_m - truth.iono_l1_m);
+        klobuchar2 +=
+            (truth.iono_l1_model_m - truth.iono_l1_m) * (truth.iono_l1_model_m - truth.iono_l1_m);
         within += std::abs(e) < 3.0 * o.ionosphere_l1_std_m ? 1.0 : 0.0;
         ++n;
         break;
