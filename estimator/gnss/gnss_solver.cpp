@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <set>
 
 namespace livgo::gnss {
@@ -210,6 +211,18 @@ GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
       text += " " + status + " " + std::to_string(count);
     }
     summary.messages.push_back(text);
+  }
+  if (options.levelled_ionosphere.enable && !summary.iono_free) {
+    summary.levelled_arcs = leveller.arcs_levelled();
+    if (summary.levelled_arcs == 0) {
+      std::ostringstream text;
+      text << "levelled ionosphere: no satellite arc reached "
+           << options.levelled_ionosphere.min_epochs
+           << " epochs with code and phase on two frequencies (a gap over "
+           << options.levelled_ionosphere.max_gap_s
+           << " s restarts an arc): the broadcast ionosphere was used";
+      summary.messages.push_back(text.str());
+    }
   }
   if (progress) progress->finish();
   return result;

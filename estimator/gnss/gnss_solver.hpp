@@ -79,6 +79,9 @@ struct GnssSolution {
 
 struct GnssSolveSummary {
   bool iono_free = false;  // the pseudoranges were iono-free combinations
+  // Single-frequency codes with the carrier-levelled ionosphere: satellite arcs it levelled
+  // (-1: off or iono-free).
+  int levelled_arcs = -1;
   int epochs = 0;
   int solutions = 0;  // epochs with a position
   int reinitializations = 0;

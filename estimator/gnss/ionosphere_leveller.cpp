@@ -102,7 +102,9 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
     const double delta = d - arc.mean;
     arc.mean += delta / arc.n;
     arc.m2 += delta * (d - arc.mean);
-    if (arc.n < std::max(2, options_.min_epochs)) continue;
+    const int min_epochs = std::max(2, options_.min_epochs);
+    if (arc.n < min_epochs) continue;
+    if (arc.n == min_epochs) ++arcs_levelled_;
     const double gamma_minus_1 =
         (a->frequency_hz * a->frequency_hz) / (b->frequency_hz * b->frequency_hz) - 1.0;
     const double spread = std::max(options_.min_spread_m, std::sqrt(arc.m2 / (arc.n - 1)));

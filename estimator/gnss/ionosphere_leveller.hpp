@@ -65,6 +65,7 @@ class IonosphereLeveller {
   void annotate(GnssEpoch& epoch, const rtk::Navigation& navigation);
 
   int arcs_started() const { return arcs_started_; }
+  int arcs_levelled() const { return arcs_levelled_; }  // that reached min_epochs
 
  private:
   struct Arc {
@@ -79,6 +80,7 @@ class IonosphereLeveller {
   std::map<SatelliteId, Arc> arcs_;
   std::optional<Time> last_epoch_;
   int arcs_started_ = 0;
+  int arcs_levelled_ = 0;
 };
 
 }  // namespace livgo::gnss

@@ -57,6 +57,29 @@ TEST(GnssSolveCli, MissingObservationFileIsNamedAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(GnssSolveCli, LevelledIonosphereSaysWhatItLevelled) {
+  const std::string septentrio = std::string(LIVGO_SHARED_DATA_DIR) + "/gnss/septentrio_static/";
+  if (!fs::exists(septentrio + "rover.obs") || !fs::exists(kGeonet + "07590920.05o")) {
+    GTEST_SKIP() << "no ../shared/data (Septentrio, GEONET)";
+  }
+  const fs::path dir = fresh_dir("livgo_gnss_solve_cli_levelled");
+  auto r = livgo::test::run_livgo("gnss solve --obs " + septentrio + "rover.obs --nav " +
+                                  septentrio + "base.nav --levelled-ionosphere -o " +
+                                  (dir / "a.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("single-frequency pseudoranges, ionosphere levelled over"),
+            std::string::npos)
+      << r.output;
+  // GEONET's 30 s epochs: every epoch is a gap, so nothing is levelled, and it says so.
+  r = livgo::test::run_livgo("gnss solve --obs " + kGeonet + "07590920.05o --nav " + kGeonet +
+                             "07590920.05n --levelled-ionosphere -o " + (dir / "b.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("levelled over 0 arcs"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the broadcast ionosphere was used"), std::string::npos) << r.output;
+  r = livgo::test::run_livgo("gnss solve --obs a --nav b --levelled-ionosphere --iono-free -o x.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+}
+
 TEST(GnssSolveCli, UnknownModeIsAUsageError) {
   const auto r = livgo::test::run_livgo("gnss solve --obs a --nav b --mode rtk -o x.csv");
   EXPECT_EQ(r.exit_code, 2) << r.output;

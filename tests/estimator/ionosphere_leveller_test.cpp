@@ -68,6 +68,7 @@ TEST(IonosphereLeveller, NoiseFreeArcGivesTheDelayFromItsMinimumLengthOn) {
     }
   }
   EXPECT_EQ(leveller.arcs_started(), 1);
+  EXPECT_EQ(leveller.arcs_levelled(), 1);
 }
 
 TEST(IonosphereLeveller, ConstantDelayIsExactAndSlipsLostLockAndGapsRestartTheArc) {

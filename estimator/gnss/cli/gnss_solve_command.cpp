@@ -1,7 +1,8 @@
 // `livgo gnss solve --obs F --nav F [--nav F ...] [--mode spp|filter] -o solution.csv`: a
 // GNSS-only trajectory from a RINEX observation file and broadcast ephemerides
 // (estimator/gnss/gnss_solver.hpp). Options: `-c FILE` (a YAML file with a `gnss_solve`
-// section), `--set gnss_solve.KEY=VALUE`, `--iono-free`, `--format csv|tum`, `--print-config`.
+// section), `--set gnss_solve.KEY=VALUE`, `--iono-free`, `--single-frequency`,
+// `--levelled-ionosphere`, `--format csv|tum`, `--print-config`.
 //
 // solution.csv: a header line, then one row per observation epoch, in this column order:
 //   week           GPS week of the epoch's receiver time tag (GPST)
@@ -67,6 +68,7 @@ struct SolveArgs {
   std::vector<std::string> overrides;
   bool iono_free = false;
   bool single_frequency = false;
+  bool levelled_ionosphere = false;
   bool print_config = false;
 };
 
@@ -190,6 +192,10 @@ gnss::GnssSolverOptions load_options(const SolveArgs& args) {
     options.mode = args.mode == "spp" ? gnss::SolveMode::spp : gnss::SolveMode::filter;
   if (args.iono_free) options.iono_free = gnss::IonoFreeChoice::on;
   if (args.single_frequency) options.iono_free = gnss::IonoFreeChoice::off;
+  if (args.levelled_ionosphere) {
+    options.levelled_ionosphere.enable = true;
+    options.iono_free = gnss::IonoFreeChoice::off;  // the correction is for single-frequency codes
+  }
   return options;
 }
 
@@ -199,8 +205,12 @@ void print_summary(const std::string& path, const gnss::GnssSolveResult& result,
   const auto& code = s.counts[static_cast<size_t>(gnss::MeasurementType::pseudorange)];
   const auto& doppler = s.counts[static_cast<size_t>(gnss::MeasurementType::doppler)];
   const auto& tdcp = s.counts[static_cast<size_t>(gnss::MeasurementType::tdcp)];
-  std::printf("%s: %d epochs, %d with a position (%s, %s pseudoranges)", path.c_str(), s.epochs,
-              s.solutions, gnss::to_string(mode), s.iono_free ? "iono-free" : "single-frequency");
+  std::printf("%s: %d epochs, %d with a position (%s, %s pseudoranges%s)", path.c_str(),
+              s.epochs, s.solutions, gnss::to_string(mode),
+              s.iono_free ? "iono-free" : "single-frequency",
+              s.levelled_arcs >= 0
+                  ? (", ionosphere levelled over " + std::to_string(s.levelled_arcs) + " arcs").c_str()
+                  : "");
   if (mode == gnss::SolveMode::filter) {
     std::printf(", %d re-initialisations, %d receiver clock jumps", s.reinitializations,
                 s.clock_resets);
@@ -246,6 +256,10 @@ void register_gnss_solve_command(CLI::App& app) {
                 "default auto: when civil second-frequency signals are tracked)");
   cmd->add_flag("--single-frequency", args->single_frequency,
                 "first-frequency code with the broadcast ionosphere (gnss_solve.iono_free=off)")
+      ->excludes("--iono-free");
+  cmd->add_flag("--levelled-ionosphere", args->levelled_ionosphere,
+                "single-frequency code, its ionosphere levelled by a second frequency's carrier "
+                "(gnss_solve.levelled_ionosphere.enable=true, gnss_solve.iono_free=off)")
       ->excludes("--iono-free");
   cmd->add_flag("--print-config", args->print_config,
                 "print the effective gnss_solve configuration and exit");
