@@ -14,6 +14,7 @@
 #include "ingest/rinex_source.hpp"
 #include "ingest/rosbag_source.hpp"
 #include "ingest/ubx_source.hpp"
+#include "pipeline/batch_ionosphere.hpp"
 #include "pipeline/bootstrap_span.hpp"
 #include "pipeline/map_accumulator.hpp"
 #include "pipeline/point_cloud_io.hpp"
@@ -264,6 +265,17 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   }
   for (const auto& e : summary.events) spdlog::warn("{}", e);
 
+  // Before the navigation goes into the estimator: a first pass over the GNSS for whole-arc
+  // ionosphere levels.
+  std::optional<BatchIonosphere> batch_ionosphere;
+  const auto& levelled = options.estimator.gnss.levelled_ionosphere;
+  if (use_gnss && levelled.enable && levelled.batch) {
+    auto bag_options = ingest::RosbagSourceOptions::from_rig(options.estimator.rig);
+    batch_ionosphere.emplace(levelled, request.bag_path, bag_options, request.obs_paths,
+                             request.ubx_paths, navigation ? &*navigation : nullptr);
+    spdlog::info("ionosphere: {} satellite arcs levelled over their whole length ({} GNSS epochs)",
+                 batch_ionosphere->arcs(), batch_ionosphere->epochs_read());
+  }
   Estimator estimator(options.estimator);
   if (navigation) estimator.set_navigation(std::move(*navigation));
   std::optional<GnssTable> gnss_table;
@@ -367,6 +379,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
       // With RINEX or UBX files the bag's GNSS topic is not used (one receiver).
       if (rinex_gnss && msg->source == 0) continue;  // source 0: the bag
       ++gnss_epochs_read;
+      if (batch_ionosphere) batch_ionosphere->annotate(*epoch);
       estimator.feed_gnss(*epoch);
     } else if (auto* eph = std::get_if<rtk::KeplerEphemeris>(&msg->data)) {
       estimator.feed_ephemeris(*eph);

@@ -168,6 +168,15 @@ GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
   summary.iono_free = spp_options.iono_free;
   GnssFilter filter(navigation, spp_options, options.filter);
   IonosphereLeveller leveller(options.levelled_ionosphere);
+  if (options.levelled_ionosphere.enable && options.levelled_ionosphere.batch) {
+    // The whole file is at hand: a first pass for each arc's level over its whole length.
+    IonosphereLeveller first(options.levelled_ionosphere);
+    for (const GnssEpoch& e : observations.epochs) {
+      GnssEpoch copy = e;
+      first.annotate(copy, navigation);
+    }
+    leveller.use_final_levels(first.final_levels());
+  }
   std::map<std::string, int> failures;  // epochs without a solution, by status
   for (size_t i = 0; i < n; ++i) {
     if (cancel) cancel->throw_if_cancelled();

@@ -17,6 +17,7 @@ void IonosphereLevellerOptions::bind(ConfigSection& s) {
   s.field("slip_m", slip_m, "a geometry-free phase step beyond this starts a new arc, m");
   s.field("correlation_s", correlation_s, "code errors' correlation time, s");
   s.field("min_epochs", min_epochs, "epochs of an arc before it gives an estimate");
+  s.field("batch", batch, "livgo map: level every epoch of an arc by the whole arc (a first pass)");
   s.field("min_spread_m", min_spread_m, "floor of the code-minus-phase spread, m");
 }
 
@@ -77,7 +78,11 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
     const std::optional<Signal> b =
         a ? pick(observations, options_.second_signals, navigation, &*a) : std::nullopt;
     if (!a || !b) {
-      arcs_.erase(sat);
+      const auto it = arcs_.find(sat);
+      if (it != arcs_.end()) {
+        record_finished(sat, it->second);
+        arcs_.erase(it);
+      }
       continue;
     }
     const double gf_phase = a->phase_m - b->phase_m;
@@ -90,10 +95,12 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
                          diff_seconds(epoch.t, arc.last) > options_.max_gap_s ||
                          std::abs(gf_phase - arc.last_gf_phase_m) > options_.slip_m;
     if (restart) {
+      if (arc.n > 0) record_finished(sat, arc);
       arc = Arc{};
       arc.first = a->observation->code;
       arc.second = b->observation->code;
       arc.start = epoch.t;
+      arc.index = arcs_per_satellite_[sat]++;
       ++arcs_started_;
     }
     arc.last = epoch.t;
@@ -103,24 +110,55 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
     arc.mean += delta / arc.n;
     arc.m2 += delta * (d - arc.mean);
     const int min_epochs = std::max(2, options_.min_epochs);
-    if (arc.n < min_epochs) continue;
-    if (arc.n == min_epochs) ++arcs_levelled_;
+    // The level: the running one, or in the second batch pass the whole arc's.
+    ArcLevel level{arc.n, arc.mean, arc.m2, diff_seconds(epoch.t, arc.start)};
+    if (final_) {
+      const auto it = final_->find(sat);
+      if (it == final_->end() || arc.index < 0 ||
+          arc.index >= static_cast<int>(it->second.size())) {
+        continue;
+      }
+      level = it->second[static_cast<size_t>(arc.index)];
+    }
+    if (level.n < min_epochs) continue;
+    if (arc.n == (final_ ? 1 : min_epochs)) ++arcs_levelled_;
     const double gamma_minus_1 =
         (a->frequency_hz * a->frequency_hz) / (b->frequency_hz * b->frequency_hz) - 1.0;
-    const double spread = std::max(options_.min_spread_m, std::sqrt(arc.m2 / (arc.n - 1)));
+    const double spread = std::max(options_.min_spread_m, std::sqrt(level.m2 / (level.n - 1)));
     const double independent = std::min<double>(
-        arc.n, 1.0 + diff_seconds(epoch.t, arc.start) / std::max(1e-3, options_.correlation_s));
-    const double on_first = (gf_phase + arc.mean) / gamma_minus_1;
+        level.n, 1.0 + level.span_s / std::max(1e-3, options_.correlation_s));
+    const double on_first = (gf_phase + level.mean) / gamma_minus_1;
     const double sigma_on_first = spread / std::sqrt(independent) / std::abs(gamma_minus_1);
     const double to_l1 = 1.0 / rtk::iono_scale_from_l1(a->frequency_hz);
     estimates[sat] = {on_first * to_l1, sigma_on_first * to_l1};
   }
   for (GnssObservation& o : epoch.observations) {
     const auto it = estimates.find(o.sat);
-    if (it == estimates.end()) continue;
+    // An estimate already there (the batch pass's) is kept.
+    if (it == estimates.end() || std::isfinite(o.ionosphere_l1_m)) continue;
     o.ionosphere_l1_m = it->second.first;
     o.ionosphere_l1_std_m = it->second.second;
   }
 }
+
+void IonosphereLeveller::record_finished(SatelliteId sat, const Arc& arc) {
+  if (final_ || arc.index < 0) return;
+  auto& list = finished_[sat];
+  if (list.size() <= static_cast<size_t>(arc.index)) list.resize(static_cast<size_t>(arc.index) + 1);
+  list[static_cast<size_t>(arc.index)] = ArcLevel{arc.n, arc.mean, arc.m2, diff_seconds(arc.last, arc.start)};
+}
+
+IonosphereLeveller::FinalLevels IonosphereLeveller::final_levels() const {
+  FinalLevels out = finished_;
+  for (const auto& [sat, arc] : arcs_) {
+    if (arc.index < 0) continue;
+    auto& list = out[sat];
+    if (list.size() <= static_cast<size_t>(arc.index)) list.resize(static_cast<size_t>(arc.index) + 1);
+    list[static_cast<size_t>(arc.index)] = ArcLevel{arc.n, arc.mean, arc.m2, diff_seconds(arc.last, arc.start)};
+  }
+  return out;
+}
+
+void IonosphereLeveller::use_final_levels(FinalLevels levels) { final_ = std::move(levels); }
 
 }  // namespace livgo::gnss

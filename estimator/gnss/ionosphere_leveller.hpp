@@ -19,6 +19,7 @@
 // times one signal's code noise; on the simulator's logs, whose broadcast ionosphere is off by
 // 30 %, that was worse than Klobuchar except on the UAV flight (README, "GNSS only").
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ struct IonosphereLevellerOptions {
   double slip_m = 0.04;    // a geometry-free phase step beyond this starts a new arc
   double correlation_s = 5.0;
   int min_epochs = 10;  // an arc gives an estimate from this many epochs on
+  // Where the whole log is at hand (livgo map, gnss solve): every epoch of an arc gets the
+  // whole arc's level and sigma (a first pass; pipeline/batch_ionosphere.hpp). Off: measured
+  // mixed (README "GNSS fusion"), though the whole-arc level is the better estimate.
+  bool batch = false;
   // Floor of the code-minus-phase spread used for the sigma: within the first seconds of an
   // arc the spread of correlated multipath reads low (campus seed 2 with 0.2: ATE 0.33 m,
   // with 1.0: 0.055).
@@ -67,6 +72,20 @@ class IonosphereLeveller {
   int arcs_started() const { return arcs_started_; }
   int arcs_levelled() const { return arcs_levelled_; }  // that reached min_epochs
 
+  // Batch use, where the whole log is at hand (livgo map): a first leveller sees every epoch,
+  // `final_levels()` then holds each arc's level over the whole arc; a second leveller given
+  // them (`use_final_levels`) and the same epochs in the same order cuts the same arcs and
+  // annotates every epoch of an arc with the whole arc's level and sigma, from its first
+  // epoch on, instead of the running mean.
+  struct ArcLevel {
+    int n = 0;
+    double mean = 0.0, m2 = 0.0;
+    double span_s = 0.0;
+  };
+  using FinalLevels = std::map<SatelliteId, std::vector<ArcLevel>>;
+  FinalLevels final_levels() const;
+  void use_final_levels(FinalLevels levels);
+
  private:
   struct Arc {
     std::array<char, 2> first{}, second{};
@@ -75,9 +94,15 @@ class IonosphereLeveller {
     double last_gf_phase_m = 0.0;
     int n = 0;
     double mean = 0.0, m2 = 0.0;  // of GF_code - GF_phase (Welford)
+    int index = -1;               // of this satellite's arcs, from 0
   };
+  void record_finished(SatelliteId sat, const Arc& arc);
+
   IonosphereLevellerOptions options_;
   std::map<SatelliteId, Arc> arcs_;
+  std::map<SatelliteId, int> arcs_per_satellite_;
+  FinalLevels finished_;  // arcs cut off, with their levels (first pass)
+  std::optional<FinalLevels> final_;
   std::optional<Time> last_epoch_;
   int arcs_started_ = 0;
   int arcs_levelled_ = 0;

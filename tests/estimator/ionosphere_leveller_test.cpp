@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <memory>
+#include <random>
 
 #include "core/geodesy/enu_frame.hpp"
 #include "core/rtklib/navigation.hpp"
@@ -116,6 +117,44 @@ TEST(IonosphereLeveller, OffOrSingleFrequencyLeavesTheEpochAlone) {
   }
   EXPECT_TRUE(std::isnan(e.observations[0].ionosphere_l1_m));
   EXPECT_EQ(on.arcs_started(), 0);
+}
+
+TEST(IonosphereLeveller, BatchGivesEveryEpochTheWholeArcsLevel) {
+  // Noisy code: the running level wanders while the arc grows; the batch pass's level is the
+  // running one's final value from the arc's first epoch on.
+  const rtk::Navigation navigation;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  std::vector<GnssEpoch> epochs;
+  for (int k = 0; k < 60; ++k) {
+    GnssEpoch e = epoch_at(k, 3.0);
+    e.observations[0].pseudorange_m += noise(rng);
+    e.observations[1].pseudorange_m += noise(rng);
+    if (k == 30) e.observations[1].lli = 1;  // a second arc from epoch 30
+    epochs.push_back(e);
+  }
+  IonosphereLeveller running(enabled());
+  std::vector<double> running_values;
+  for (GnssEpoch e : epochs) {
+    running.annotate(e, navigation);
+    running_values.push_back(e.observations[0].ionosphere_l1_m);
+  }
+  IonosphereLeveller batch(enabled());
+  batch.use_final_levels(running.final_levels());
+  for (int k = 0; k < 60; ++k) {
+    GnssEpoch e = epochs[static_cast<size_t>(k)];
+    batch.annotate(e, navigation);
+    const double v = e.observations[0].ionosphere_l1_m;
+    ASSERT_TRUE(std::isfinite(v)) << k;  // from each arc's first epoch on
+    const int last_of_arc = k < 30 ? 29 : 59;
+    EXPECT_NEAR(v, running_values[static_cast<size_t>(last_of_arc)], 1e-6) << k;
+  }
+  EXPECT_EQ(batch.arcs_levelled(), 2);
+  // An epoch already annotated keeps its value.
+  GnssEpoch e = epoch_at(61, 3.0);
+  e.observations[0].ionosphere_l1_m = 1.25;
+  batch.annotate(e, navigation);
+  EXPECT_EQ(e.observations[0].ionosphere_l1_m, 1.25);
 }
 
 TEST(IonosphereCorrection, CombinesKlobucharAndTheLevelledEstimateByTheirVariances) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
@@ -155,6 +156,27 @@ TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
   const auto stats = nlohmann::json::parse(std::ifstream(out / "stats.json"));
   EXPECT_TRUE(stats["gnss"]["georeferenced"].get<bool>());
   EXPECT_GT(stats["gnss"]["measurements"]["pseudorange"]["used"].get<int>(), 100);
+}
+
+// The batch ionosphere: a first pass over the bag's GNSS levels every arc over its whole length
+// before the run; the run is georeferenced as the streaming one is, and the log says how many
+// arcs it levelled.
+TEST(MapPipeline, BatchIonosphereLevelsTheArcsBeforeTheRun) {
+  LIVGO_REQUIRE_LIO_LOG();
+  auto options = options_for(test::lio_log_dir());
+  options.estimator.gnss.enable = true;
+  options.estimator.gnss.levelled_ionosphere.batch = true;
+  const fs::path out = scratch("batch_ionosphere");
+  const auto summary = map_campus_log(options, out);
+  ASSERT_TRUE(summary.georeferenced) << summary.gnss_status;
+  std::ifstream log(out / "run.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  const auto at = text.find("satellite arcs levelled over their whole length");
+  ASSERT_NE(at, std::string::npos) << text;
+  // "ionosphere: N satellite arcs ...": more than none.
+  const auto colon = text.rfind("ionosphere: ", at);
+  ASSERT_NE(colon, std::string::npos);
+  EXPECT_GT(std::stoi(text.substr(colon + 12)), 10);
 }
 
 // The smoother (handheld preset) replaces the poses after the georeference and moves their
