@@ -269,7 +269,9 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   // ionosphere levels.
   std::optional<BatchIonosphere> batch_ionosphere;
   const auto& levelled = options.estimator.gnss.levelled_ionosphere;
-  if (use_gnss && levelled.enable && levelled.batch) {
+  const bool has_gnss_input = !request.obs_paths.empty() || !request.ubx_paths.empty() ||
+                              bag->topic_types().count(options.estimator.rig.topics.gnss_meas) > 0;
+  if (use_gnss && levelled.enable && levelled.batch && has_gnss_input) {
     auto bag_options = ingest::RosbagSourceOptions::from_rig(options.estimator.rig);
     batch_ionosphere.emplace(levelled, request.bag_path, bag_options, request.obs_paths,
                              request.ubx_paths, navigation ? &*navigation : nullptr);
