@@ -23,7 +23,8 @@ BatchIonosphere::BatchIonosphere(const gnss::IonosphereLevellerOptions& options,
     bag_options.topics.gnss_fix.clear();
     stream.add(std::make_unique<ingest::RosbagSource>(bag_path, bag_options));
   } else {
-    for (const auto& obs : obs_paths) stream.add(std::make_unique<ingest::RinexObsSource>(obs, navigation));
+    for (const auto& obs : obs_paths)
+      stream.add(std::make_unique<ingest::RinexObsSource>(obs, navigation));
     for (const auto& ubx : ubx_paths) stream.add(std::make_unique<ingest::UbxSource>(ubx));
   }
   std::vector<GnssEpoch> epochs;

@@ -20,7 +20,8 @@ class BatchIonosphere {
   // Reads the log's GNSS: `obs_paths` / `ubx_paths` when given, else the bag's GNSS topics.
   // `navigation`: the RINEX navigation files' (nullptr: the ephemerides in the inputs).
   BatchIonosphere(const gnss::IonosphereLevellerOptions& options, const std::string& bag_path,
-                  ingest::RosbagSourceOptions bag_options, const std::vector<std::string>& obs_paths,
+                  ingest::RosbagSourceOptions bag_options,
+                  const std::vector<std::string>& obs_paths,
                   const std::vector<std::string>& ubx_paths, const rtk::Navigation* navigation);
 
   // Each epoch of the run, in the order the first pass read them.

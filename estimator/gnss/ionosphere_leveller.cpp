@@ -125,8 +125,8 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
     const double gamma_minus_1 =
         (a->frequency_hz * a->frequency_hz) / (b->frequency_hz * b->frequency_hz) - 1.0;
     const double spread = std::max(options_.min_spread_m, std::sqrt(level.m2 / (level.n - 1)));
-    const double independent = std::min<double>(
-        level.n, 1.0 + level.span_s / std::max(1e-3, options_.correlation_s));
+    const double independent =
+        std::min<double>(level.n, 1.0 + level.span_s / std::max(1e-3, options_.correlation_s));
     const double on_first = (gf_phase + level.mean) / gamma_minus_1;
     const double sigma_on_first = spread / std::sqrt(independent) / std::abs(gamma_minus_1);
     const double to_l1 = 1.0 / rtk::iono_scale_from_l1(a->frequency_hz);
@@ -141,21 +141,21 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
   }
 }
 
+void IonosphereLeveller::store(FinalLevels& levels, SatelliteId sat, const Arc& arc) {
+  if (arc.index < 0) return;
+  auto& list = levels[sat];
+  const auto i = static_cast<size_t>(arc.index);
+  if (list.size() <= i) list.resize(i + 1);
+  list[i] = ArcLevel{arc.n, arc.mean, arc.m2, diff_seconds(arc.last, arc.start)};
+}
+
 void IonosphereLeveller::record_finished(SatelliteId sat, const Arc& arc) {
-  if (final_ || arc.index < 0) return;
-  auto& list = finished_[sat];
-  if (list.size() <= static_cast<size_t>(arc.index)) list.resize(static_cast<size_t>(arc.index) + 1);
-  list[static_cast<size_t>(arc.index)] = ArcLevel{arc.n, arc.mean, arc.m2, diff_seconds(arc.last, arc.start)};
+  if (!final_) store(finished_, sat, arc);
 }
 
 IonosphereLeveller::FinalLevels IonosphereLeveller::final_levels() const {
   FinalLevels out = finished_;
-  for (const auto& [sat, arc] : arcs_) {
-    if (arc.index < 0) continue;
-    auto& list = out[sat];
-    if (list.size() <= static_cast<size_t>(arc.index)) list.resize(static_cast<size_t>(arc.index) + 1);
-    list[static_cast<size_t>(arc.index)] = ArcLevel{arc.n, arc.mean, arc.m2, diff_seconds(arc.last, arc.start)};
-  }
+  for (const auto& [sat, arc] : arcs_) store(out, sat, arc);
   return out;
 }
 

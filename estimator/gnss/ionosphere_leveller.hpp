@@ -96,6 +96,7 @@ class IonosphereLeveller {
     double mean = 0.0, m2 = 0.0;  // of GF_code - GF_phase (Welford)
     int index = -1;               // of this satellite's arcs, from 0
   };
+  static void store(FinalLevels& levels, SatelliteId sat, const Arc& arc);
   void record_finished(SatelliteId sat, const Arc& arc);
 
   IonosphereLevellerOptions options_;
