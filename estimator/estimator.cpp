@@ -110,13 +110,12 @@ void Estimator::set_navigation(rtk::Navigation navigation) {
   if (gnss_) gnss_->set_navigation(std::move(navigation));
 }
 
-void Estimator::feed_gnss(const GnssEpoch& raw_epoch) {
+void Estimator::feed_gnss(GnssEpoch epoch) {
   if (!gnss_) return;
   if (!initialized_) {
     drop("gnss: before IMU initialisation");
     return;
   }
-  GnssEpoch epoch = raw_epoch;
   gnss_->level_ionosphere(epoch);
   if (!gnss_->georeferenced()) {
     // Bootstrap: the epoch only needs the LIVO history, not the filter at its time.
@@ -144,7 +143,7 @@ void Estimator::feed_gnss(const GnssEpoch& raw_epoch) {
     drop("gnss: epoch not after the previous one");
     return;
   }
-  gnss_epochs_.push_back(epoch);
+  gnss_epochs_.push_back(std::move(epoch));
   process_ready();
 }
 

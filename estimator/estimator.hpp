@@ -122,7 +122,7 @@ class Estimator {
   void feed_lidar(LidarScan scan);
   // GNSS (used when options.gnss.enable): observation epochs in receiver time, and the
   // navigation data they need, either as broadcast records or as a complete set.
-  void feed_gnss(const GnssEpoch& epoch);
+  void feed_gnss(GnssEpoch epoch);  // by value: the levelled ionosphere is written into it
   void feed_ephemeris(const rtk::KeplerEphemeris& ephemeris);
   void feed_glonass_ephemeris(const rtk::GlonassEphemeris& ephemeris);
   void feed_iono(const rtk::KlobucharParameters& klobuchar);

@@ -1,7 +1,7 @@
 #pragma once
 // The carrier-levelled ionosphere over whole arcs (gnss/ionosphere_leveller.hpp, batch use):
-// `livgo map` has the whole log, so it reads the GNSS once before the run (the bag's GNSS
-// topics only, or the RINEX/UBX files that replace them) and every epoch of an arc then gets the
+// `livgo map` has the whole log, so it reads the GNSS before the run (the bag's GNSS topics
+// only, or the RINEX/UBX files that replace them) and every epoch of an arc then gets the
 // whole arc's level, not the running mean of the epochs so far. The running mean moves as an
 // arc grows, and with it the bootstrap's GNSS-only positions that place the start of the run
 // (the urban drive's first 40 s: 0.25 m).
@@ -19,8 +19,9 @@ class BatchIonosphere {
  public:
   // Reads the log's GNSS: `obs_paths` / `ubx_paths` when given, else the bag's GNSS topics.
   // `navigation`: the RINEX navigation files' (nullptr: the ephemerides in the inputs).
-  BatchIonosphere(const gnss::IonosphereLevellerOptions& options, const std::string& bag_path,
-                  ingest::RosbagSourceOptions bag_options,
+  // `spp`: the signals the pairs are chosen from (the fusion's spp section).
+  BatchIonosphere(const gnss::IonosphereLevellerOptions& options, const gnss::SppOptions& spp,
+                  const std::string& bag_path, ingest::RosbagSourceOptions bag_options,
                   const std::vector<std::string>& obs_paths,
                   const std::vector<std::string>& ubx_paths, const rtk::Navigation* navigation);
 

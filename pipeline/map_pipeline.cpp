@@ -273,12 +273,16 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
                               bag->topic_types().count(options.estimator.rig.topics.gnss_meas) > 0;
   if (use_gnss && levelled.enable && levelled.batch && has_gnss_input) {
     auto bag_options = ingest::RosbagSourceOptions::from_rig(options.estimator.rig);
-    batch_ionosphere.emplace(levelled, request.bag_path, bag_options, request.obs_paths,
-                             request.ubx_paths, navigation ? &*navigation : nullptr);
+    batch_ionosphere.emplace(levelled, options.estimator.gnss.spp, request.bag_path, bag_options,
+                             request.obs_paths, request.ubx_paths,
+                             navigation ? &*navigation : nullptr);
     spdlog::info("ionosphere: {} satellite arcs levelled over their whole length ({} GNSS epochs)",
                  batch_ionosphere->arcs(), batch_ionosphere->epochs_read());
   }
-  Estimator estimator(options.estimator);
+  EstimatorOptions estimator_options = options.estimator;
+  // The batch pass levels the epochs; the estimator's own (running) leveller would redo it.
+  if (batch_ionosphere) estimator_options.gnss.levelled_ionosphere.enable = false;
+  Estimator estimator(estimator_options);
   if (navigation) estimator.set_navigation(std::move(*navigation));
   std::optional<GnssTable> gnss_table;
   if (use_gnss) gnss_table.emplace(folder.file("gnss.csv"));
@@ -382,7 +386,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
       if (rinex_gnss && msg->source == 0) continue;  // source 0: the bag
       ++gnss_epochs_read;
       if (batch_ionosphere) batch_ionosphere->annotate(*epoch);
-      estimator.feed_gnss(*epoch);
+      estimator.feed_gnss(std::move(*epoch));
     } else if (auto* eph = std::get_if<rtk::KeplerEphemeris>(&msg->data)) {
       estimator.feed_ephemeris(*eph);
     } else if (auto* glo = std::get_if<rtk::GlonassEphemeris>(&msg->data)) {

@@ -140,7 +140,7 @@ GnssFusion::GnssFusion(GnssFusionOptions options, Eigen::Vector3d lever_arm_gues
       navigation_(std::make_unique<rtk::Navigation>()),
       lever_arm_calibration_(options_.lever_arm_calibration),
       slips_(options_.bootstrap_filter.cycle_slip) {
-  ionosphere_leveller_ = gnss::IonosphereLeveller(options_.levelled_ionosphere);
+  ionosphere_leveller_ = gnss::IonosphereLeveller(options_.levelled_ionosphere, options_.spp);
   // The filters keep a reference to the navigation set: it stays this object, reassigned.
   bootstrap_filter_ =
       std::make_unique<gnss::GnssFilter>(*navigation_, options_.spp, options_.bootstrap_filter);

@@ -153,7 +153,7 @@ struct GnssFusionOptions {
   gnss::IonosphereLevellerOptions levelled_ionosphere = gnss::enabled_leveller_options();
   TimeCalibrationOptions time_calibration;
   AlignmentOptions alignment;
-  LeverArmCalibrationOptions lever_arm_calibration;  // reported, not used by the updates
+  LeverArmCalibrationOptions lever_arm_calibration;  // reported; used by the updates with apply
   void bind(ConfigSection& s);
 };
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <set>
 
@@ -167,21 +168,23 @@ GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
        (options.spp.iono_free || tracks_civil_second_frequency(observations.epochs)));
   summary.iono_free = spp_options.iono_free;
   GnssFilter filter(navigation, spp_options, options.filter);
-  IonosphereLeveller leveller(options.levelled_ionosphere);
+  IonosphereLeveller leveller(options.levelled_ionosphere, spp_options);
   if (options.levelled_ionosphere.enable && options.levelled_ionosphere.batch) {
     // The whole file is at hand: a first pass for each arc's level over its whole length.
-    IonosphereLeveller first(options.levelled_ionosphere);
-    for (const GnssEpoch& e : observations.epochs) {
-      GnssEpoch copy = e;
-      first.annotate(copy, navigation);
-    }
+    IonosphereLeveller first(options.levelled_ionosphere, spp_options);
+    for (const GnssEpoch& e : observations.epochs) first.observe(e, navigation);
     leveller.use_final_levels(first.final_levels());
   }
   std::map<std::string, int> failures;  // epochs without a solution, by status
   for (size_t i = 0; i < n; ++i) {
     if (cancel) cancel->throw_if_cancelled();
-    GnssEpoch epoch = observations.epochs[i];
-    leveller.annotate(epoch, navigation);
+    // Copied only to carry the levelled ionosphere.
+    std::optional<GnssEpoch> levelled;
+    if (options.levelled_ionosphere.enable) {
+      levelled = observations.epochs[i];
+      leveller.annotate(*levelled, navigation);
+    }
+    const GnssEpoch& epoch = levelled ? *levelled : observations.epochs[i];
     GnssSolution solution;
     if (options.mode == SolveMode::spp) {
       solution = solution_from_spp(solve_spp(epoch, navigation, spp_options));

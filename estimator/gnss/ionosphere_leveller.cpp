@@ -11,8 +11,8 @@ namespace livgo::gnss {
 void IonosphereLevellerOptions::bind(ConfigSection& s) {
   s.field("enable", enable,
           "correct single-frequency codes by the ionosphere a second frequency's carrier levels");
-  s.field("signals", signals, "first signal of the pair, in order of preference (G1C, ...)");
-  s.field("second_signals", second_signals, "second signal of the pair, on another frequency");
+  s.field("second_signals", second_signals,
+          "the pair's second signal, in order of preference (its first is SPP's code)");
   s.field("max_gap_s", max_gap_s, "a longer gap starts a new arc, s");
   s.field("slip_m", slip_m, "a geometry-free phase step beyond this starts a new arc, m");
   s.field("correlation_s", correlation_s, "code errors' correlation time, s");
@@ -23,11 +23,6 @@ void IonosphereLevellerOptions::bind(ConfigSection& s) {
 
 namespace {
 
-bool is_signal(const GnssObservation& o, const std::string& name) {
-  return name.size() == 3 && system_letter(o.sat.system) == name[0] && o.code[0] == name[1] &&
-         o.code[1] == name[2];
-}
-
 // Code and phase of one signal, group delay removed, in metres.
 struct Signal {
   const GnssObservation* observation = nullptr;
@@ -36,47 +31,66 @@ struct Signal {
   double phase_m = 0.0;
 };
 
-std::optional<Signal> usable(const GnssObservation& o, const rtk::Navigation& navigation) {
-  if (!std::isfinite(o.carrier_phase_cycles) || o.carrier_phase_cycles == 0.0) return std::nullopt;
-  const std::optional<CodeMeasurement> code = code_measurement(o, navigation);
+std::optional<Signal> with_phase(const GnssObservation* o, const rtk::Navigation& navigation) {
+  if (!o || !std::isfinite(o->carrier_phase_cycles) || o->carrier_phase_cycles == 0.0) {
+    return std::nullopt;
+  }
+  const std::optional<CodeMeasurement> code = code_measurement(*o, navigation);
   if (!code) return std::nullopt;
   Signal s;
-  s.observation = &o;
+  s.observation = o;
   s.frequency_hz = code->frequency_hz;
   s.code_m = code->pseudorange_m - code->code_bias_m;
-  s.phase_m = o.carrier_phase_cycles * kSpeedOfLight / code->frequency_hz;
+  s.phase_m = o->carrier_phase_cycles * kSpeedOfLight / code->frequency_hz;
   return s;
-}
-
-std::optional<Signal> pick(const std::vector<const GnssObservation*>& observations,
-                           const std::vector<std::string>& priority,
-                           const rtk::Navigation& navigation, const Signal* other) {
-  for (const std::string& name : priority) {
-    for (const GnssObservation* o : observations) {
-      if (!is_signal(*o, name)) continue;
-      const std::optional<Signal> s = usable(*o, navigation);
-      if (s && (!other || std::abs(s->frequency_hz - other->frequency_hz) > 1e6)) return s;
-    }
-  }
-  return std::nullopt;
 }
 
 }  // namespace
 
-IonosphereLeveller::IonosphereLeveller(IonosphereLevellerOptions options)
-    : options_(std::move(options)) {}
+IonosphereLeveller::IonosphereLeveller(IonosphereLevellerOptions options, const SppOptions& spp)
+    : options_(std::move(options)),
+      spp_(spp),
+      first_signals_(parse_signals(spp.signals, "spp.signals")),
+      second_signals_(
+          parse_signals(options_.second_signals, "levelled_ionosphere.second_signals")) {}
+
+int IonosphereLeveller::arcs_started() const {
+  int n = 0;
+  for (const auto& [sat, count] : arcs_per_satellite_) n += count;
+  return n;
+}
+
+void IonosphereLeveller::observe(const GnssEpoch& epoch, const rtk::Navigation& navigation) {
+  add(epoch, navigation);
+}
 
 void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navigation) {
-  if (!options_.enable) return;
-  if (last_epoch_ && !(*last_epoch_ < epoch.t)) return;
+  const std::map<SatelliteId, Estimate> estimates = add(epoch, navigation);
+  if (estimates.empty()) return;
+  for (GnssObservation& o : epoch.observations) {
+    const auto it = estimates.find(o.sat);
+    if (it == estimates.end()) continue;
+    o.ionosphere_l1_m = it->second.delay_l1_m;
+    o.ionosphere_l1_std_m = it->second.sigma_l1_m;
+  }
+}
+
+std::map<SatelliteId, IonosphereLeveller::Estimate> IonosphereLeveller::add(
+    const GnssEpoch& epoch, const rtk::Navigation& navigation) {
+  std::map<SatelliteId, Estimate> estimates;
+  if (!options_.enable) return estimates;
+  if (last_epoch_ && !(*last_epoch_ < epoch.t)) return estimates;
   last_epoch_ = epoch.t;
   std::map<SatelliteId, std::vector<const GnssObservation*>> by_satellite;
   for (const GnssObservation& o : epoch.observations) by_satellite[o.sat].push_back(&o);
-  std::map<SatelliteId, std::pair<double, double>> estimates;  // L1 delay, sigma
   for (const auto& [sat, observations] : by_satellite) {
-    const std::optional<Signal> a = pick(observations, options_.signals, navigation, nullptr);
-    const std::optional<Signal> b =
-        a ? pick(observations, options_.second_signals, navigation, &*a) : std::nullopt;
+    // SPP's code and a second signal, both with phase, on two frequencies.
+    const GnssObservation* first = pick_signal(observations, first_signals_, spp_);
+    const std::optional<Signal> a = with_phase(first, navigation);
+    std::optional<Signal> b =
+        a ? with_phase(pick_signal(observations, second_signals_, spp_, first), navigation)
+          : std::nullopt;
+    if (b && std::abs(b->frequency_hz - a->frequency_hz) < 1e6) b.reset();
     if (!a || !b) {
       const auto it = arcs_.find(sat);
       if (it != arcs_.end()) {
@@ -101,7 +115,6 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
       arc.second = b->observation->code;
       arc.start = epoch.t;
       arc.index = arcs_per_satellite_[sat]++;
-      ++arcs_started_;
     }
     arc.last = epoch.t;
     arc.last_gf_phase_m = gf_phase;
@@ -132,13 +145,7 @@ void IonosphereLeveller::annotate(GnssEpoch& epoch, const rtk::Navigation& navig
     const double to_l1 = 1.0 / rtk::iono_scale_from_l1(a->frequency_hz);
     estimates[sat] = {on_first * to_l1, sigma_on_first * to_l1};
   }
-  for (GnssObservation& o : epoch.observations) {
-    const auto it = estimates.find(o.sat);
-    // An estimate already there (the batch pass's) is kept.
-    if (it == estimates.end() || std::isfinite(o.ionosphere_l1_m)) continue;
-    o.ionosphere_l1_m = it->second.first;
-    o.ionosphere_l1_std_m = it->second.second;
-  }
+  return estimates;
 }
 
 void IonosphereLeveller::store(FinalLevels& levels, SatelliteId sat, const Arc& arc) {

@@ -26,17 +26,19 @@
 #include "core/config.hpp"
 #include "core/gnss.hpp"
 #include "core/rtklib/rtklib_adapter.hpp"
+#include "estimator/gnss/spp.hpp"
 
 namespace livgo::gnss {
 
 // YAML section `levelled_ionosphere`.
 struct IonosphereLevellerOptions {
   bool enable = false;
-  // Signals as spp.signals / spp.second_signals ("G1C"): the pair is the first of each list a
-  // satellite has with code and phase on two different frequencies.
-  std::vector<std::string> signals{"G1C", "G1W", "R1C", "E1C", "E1X", "C2I", "J1C"};
-  std::vector<std::string> second_signals{"G2L", "G2W", "G2X", "G5Q", "G5X", "R2C", "R2P",
-                                          "E5Q", "E5X", "E7Q", "C7I", "C6I", "J2L", "J5Q"};
+  // The pair: the code SPP uses (spp.signals), so the level is of the very code the models
+  // correct, and the first of these with phase on another frequency. Civil signals first,
+  // unlike spp.second_signals (the iono-free pair's, semi-codeless P(Y) first): with 2W the
+  // Septentrio rover's L1 SPP came out 0.70 / 0.93 m horizontal / vertical, with 2L 0.71 / 0.55.
+  std::vector<std::string> second_signals{"G2L", "G2X", "G5Q", "G5X", "G2W", "R2C", "R2P", "E5Q",
+                                          "E5X", "E7Q", "E7X", "C7I", "C6I", "J2L", "J5Q"};
   double max_gap_s = 1.5;  // a longer gap starts a new arc
   double slip_m = 0.04;    // a geometry-free phase step beyond this starts a new arc
   double correlation_s = 5.0;
@@ -61,15 +63,18 @@ inline IonosphereLevellerOptions enabled_leveller_options() {
 
 class IonosphereLeveller {
  public:
-  explicit IonosphereLeveller(IonosphereLevellerOptions options = {});
+  // `spp`: the code signals (spp.signals) and the plausible pseudorange window.
+  explicit IonosphereLeveller(IonosphereLevellerOptions options = {}, const SppOptions& spp = {});
 
   // Adds this epoch to each satellite's arc and writes the estimate (ionosphere_l1_m and
   // _std_m, GPS L1 reference) into every observation of the satellites whose arc has one.
   // Epochs not after the previous one change nothing. Needs the frequencies (GLONASS channels)
   // and group delays of `navigation`.
   void annotate(GnssEpoch& epoch, const rtk::Navigation& navigation);
+  // The same without writing: a batch's first pass.
+  void observe(const GnssEpoch& epoch, const rtk::Navigation& navigation);
 
-  int arcs_started() const { return arcs_started_; }
+  int arcs_started() const;
   int arcs_levelled() const { return arcs_levelled_; }  // that reached min_epochs
 
   // Batch use, where the whole log is at hand (livgo map): a first leveller sees every epoch,
@@ -96,16 +101,22 @@ class IonosphereLeveller {
     double mean = 0.0, m2 = 0.0;  // of GF_code - GF_phase (Welford)
     int index = -1;               // of this satellite's arcs, from 0
   };
+  struct Estimate {
+    double delay_l1_m, sigma_l1_m;
+  };
+  // observe() and annotate(): the arcs moved on by the epoch, and their estimates.
+  std::map<SatelliteId, Estimate> add(const GnssEpoch& epoch, const rtk::Navigation& navigation);
   static void store(FinalLevels& levels, SatelliteId sat, const Arc& arc);
   void record_finished(SatelliteId sat, const Arc& arc);
 
   IonosphereLevellerOptions options_;
+  SppOptions spp_;
+  std::vector<SignalId> first_signals_, second_signals_;
   std::map<SatelliteId, Arc> arcs_;
   std::map<SatelliteId, int> arcs_per_satellite_;
   FinalLevels finished_;  // arcs cut off, with their levels (first pass)
   std::optional<FinalLevels> final_;
   std::optional<Time> last_epoch_;
-  int arcs_started_ = 0;
   int arcs_levelled_ = 0;
 };
 

@@ -81,8 +81,6 @@ std::optional<CodeMeasurement> iono_free_code(const GnssObservation& first,
   out.pseudorange_m = k.a1 * a->pseudorange_m - k.a2 * b->pseudorange_m;
   out.code_bias_m = k.a1 * a->code_bias_m - k.a2 * b->code_bias_m;
   out.iono_scale = 0.0;
-  out.levelled_ionosphere_l1_m = std::numeric_limits<double>::quiet_NaN();
-  out.levelled_ionosphere_l1_std_m = std::numeric_limits<double>::quiet_NaN();
   out.cn0_dbhz = weaker_cn0(a->cn0_dbhz, b->cn0_dbhz);
   out.noise_factor = std::hypot(k.a1, k.a2);
   return out;

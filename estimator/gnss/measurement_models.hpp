@@ -50,8 +50,8 @@ struct CodeMeasurement {
   double code_bias_m = 0.0;   // satellite group delay contained in pseudorange_m
   double cn0_dbhz = 0.0;      // NaN when unknown; the weaker signal of a pair
   double noise_factor = 1.0;  // sigma of the measurement / sigma of one signal
-  // The observation's carrier-levelled ionosphere (GnssObservation::ionosphere_l1_m); NaN:
-  // none, the broadcast model alone.
+  // The observation's carrier-levelled ionosphere (GnssObservation::ionosphere_l1_m; an
+  // iono-free pair keeps its first signal's, which ionosphere_correction ignores); NaN: none.
   double levelled_ionosphere_l1_m = std::numeric_limits<double>::quiet_NaN();
   double levelled_ionosphere_l1_std_m = std::numeric_limits<double>::quiet_NaN();
 };

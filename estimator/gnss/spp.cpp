@@ -20,22 +20,6 @@ constexpr double kDegToRad = kPi / 180.0;
 // (the first iterations from the centre): no elevation mask, zenith weights, no atmosphere.
 constexpr double kNearSurfaceRadiusM = 6.0e6;
 
-struct SignalId {
-  GnssSystem system;
-  std::array<char, 2> code;
-};
-
-std::vector<SignalId> parse_signals(const std::vector<std::string>& list, const char* key) {
-  std::vector<SignalId> out;
-  for (const std::string& text : list) {
-    const std::optional<GnssSystem> system =
-        text.size() == 3 ? system_from_letter(text[0]) : std::nullopt;
-    if (!system) throw Error(std::string("spp.") + key + ": not a signal like G1C: " + text);
-    out.push_back(SignalId{*system, {{text[1], text[2]}}});
-  }
-  return out;
-}
-
 bool system_enabled(const std::vector<std::string>& systems, GnssSystem system) {
   const char letter = system_letter(system);
   return std::any_of(systems.begin(), systems.end(),
@@ -45,21 +29,6 @@ bool system_enabled(const std::vector<std::string>& systems, GnssSystem system) 
 bool usable_code(const GnssObservation& o, const SppOptions& options) {
   return std::isfinite(o.pseudorange_m) && o.pseudorange_m >= options.min_pseudorange_m &&
          o.pseudorange_m <= options.max_pseudorange_m;
-}
-
-// The first signal in `priority` the satellite has with a pseudorange, other than `skip`.
-const GnssObservation* pick_signal(const std::vector<const GnssObservation*>& observations,
-                                   const std::vector<SignalId>& priority, const SppOptions& options,
-                                   const GnssObservation* skip = nullptr) {
-  for (const SignalId& signal : priority) {
-    for (const GnssObservation* o : observations) {
-      if (o != skip && o->sat.system == signal.system && o->code == signal.code &&
-          usable_code(*o, options)) {
-        return o;
-      }
-    }
-  }
-  return nullptr;
 }
 
 // A satellite that passed selection, ephemeris, health and C/N0: what every fit uses.
@@ -349,6 +318,31 @@ void solve_velocity(const std::vector<Candidate>& candidates, std::vector<size_t
 
 }  // namespace
 
+std::vector<SignalId> parse_signals(const std::vector<std::string>& list, const char* key) {
+  std::vector<SignalId> out;
+  for (const std::string& text : list) {
+    const std::optional<GnssSystem> system =
+        text.size() == 3 ? system_from_letter(text[0]) : std::nullopt;
+    if (!system) throw Error(std::string(key) + ": not a signal like G1C: " + text);
+    out.push_back(SignalId{*system, {{text[1], text[2]}}});
+  }
+  return out;
+}
+
+const GnssObservation* pick_signal(const std::vector<const GnssObservation*>& observations,
+                                   const std::vector<SignalId>& priority, const SppOptions& options,
+                                   const GnssObservation* skip) {
+  for (const SignalId& signal : priority) {
+    for (const GnssObservation* o : observations) {
+      if (o != skip && o->sat.system == signal.system && o->code == signal.code &&
+          usable_code(*o, options)) {
+        return o;
+      }
+    }
+  }
+  return nullptr;
+}
+
 // ---- options and names ----
 
 void SppOptions::bind(ConfigSection& s) {
@@ -500,9 +494,9 @@ Dop dilution_of_precision(const std::vector<rtk::AzEl>& looks,
 SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
                       const SppOptions& options,
                       const std::optional<Eigen::Vector3d>& initial_position) {
-  const std::vector<SignalId> primary_signals = parse_signals(options.signals, "signals");
+  const std::vector<SignalId> primary_signals = parse_signals(options.signals, "spp.signals");
   const std::vector<SignalId> second_signals =
-      parse_signals(options.second_signals, "second_signals");
+      parse_signals(options.second_signals, "spp.second_signals");
   const Context ctx{epoch.t, rtk::klobuchar_parameters(navigation), options};
 
   SppSolution solution;
@@ -650,30 +644,27 @@ SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
   return solution;
 }
 
-
-double code_variance(const SppOptions& o, const CodeMeasurement& code,
-                     const SatelliteAtTransmission& satellite, double elevation_rad,
-                     const AtmosphereDelays& atmosphere) {
-  const double measurement = measurement_variance(o.noise, Observable::code, code.sat.system,
-                                                  elevation_rad, code.cn0_dbhz) *
-                             code.noise_factor * code.noise_factor;
-  const double iono =
-      code.iono_scale * ionosphere_correction(code, atmosphere, o.iono_error_fraction).sigma_l1_m;
-  const double tropo = o.tropo_error_zenith_m / (std::sin(elevation_rad) + 0.1);
-  return measurement + satellite.state.variance_m2 + o.code_bias_sigma_m * o.code_bias_sigma_m +
-         iono * iono + (o.atmosphere.troposphere ? tropo * tropo : 0.0);
-}
-
 std::optional<PseudorangeTerm> pseudorange_term(const SppOptions& options,
                                                 const CodeMeasurement& code,
                                                 const SatelliteAtTransmission& satellite,
                                                 double elevation_rad,
                                                 const AtmosphereDelays& atmosphere) {
+  const IonosphereCorrection iono =
+      ionosphere_correction(code, atmosphere, options.iono_error_fraction);
   AtmosphereDelays corrected = atmosphere;
-  corrected.ionosphere_l1_m =
-      ionosphere_correction(code, atmosphere, options.iono_error_fraction).delay_l1_m;
-  return make_pseudorange_term(code, satellite, corrected,
-                               code_variance(options, code, satellite, elevation_rad, atmosphere));
+  corrected.ionosphere_l1_m = iono.delay_l1_m;
+  // RTKLIB varerr + the pntpos extras: noise model, ephemeris (URA), group delay, and the
+  // ionosphere's and Saastamoinen's model errors.
+  const double measurement = measurement_variance(options.noise, Observable::code,
+                                                  code.sat.system, elevation_rad, code.cn0_dbhz) *
+                             code.noise_factor * code.noise_factor;
+  const double iono_sigma = code.iono_scale * iono.sigma_l1_m;
+  const double tropo = options.tropo_error_zenith_m / (std::sin(elevation_rad) + 0.1);
+  const double variance =
+      measurement + satellite.state.variance_m2 +
+      options.code_bias_sigma_m * options.code_bias_sigma_m + iono_sigma * iono_sigma +
+      (options.atmosphere.troposphere ? tropo * tropo : 0.0);
+  return make_pseudorange_term(code, satellite, corrected, variance);
 }
 
 }  // namespace livgo::gnss

@@ -142,16 +142,24 @@ struct SppSolution {
   const SppSatellite* find(SatelliteId sat) const;
 };
 
-// The variance SPP weights a pseudorange with (RTKLIB varerr + the pntpos extras): noise
-// model, ephemeris (URA), group delay, and the ionosphere's (ionosphere_correction: the
-// broadcast model's, or less with a levelled estimate) and troposphere model's errors. The
-// filters use the same.
-double code_variance(const SppOptions& options, const CodeMeasurement& code,
-                     const SatelliteAtTransmission& satellite, double elevation_rad,
-                     const AtmosphereDelays& atmosphere);
+// A signal of a list like spp.signals ("G1C": GPS 1C). Throws Error naming `key` (the list's
+// option name) for an entry that is not one.
+struct SignalId {
+  GnssSystem system;
+  std::array<char, 2> code;
+};
+std::vector<SignalId> parse_signals(const std::vector<std::string>& list, const char* key);
 
-// The pseudorange term every solver stacks: `atmosphere`'s delays with the ionosphere of
-// ionosphere_correction, weighted by code_variance.
+// The first signal in `priority` a satellite's observations hold with a plausible pseudorange,
+// other than `skip`: SPP's choice of the code it uses (and of the iono-free pair's second).
+const GnssObservation* pick_signal(const std::vector<const GnssObservation*>& observations,
+                                   const std::vector<SignalId>& priority, const SppOptions& options,
+                                   const GnssObservation* skip = nullptr);
+
+// The pseudorange term SPP and the filters stack: `atmosphere`'s delays with the ionosphere of
+// ionosphere_correction (Klobuchar's, combined with a levelled estimate where the code has
+// one), weighted as RTKLIB's varerr plus the pntpos extras: noise model, ephemeris (URA),
+// group delay, and the ionosphere's and troposphere model's errors.
 std::optional<PseudorangeTerm> pseudorange_term(const SppOptions& options,
                                                 const CodeMeasurement& code,
                                                 const SatelliteAtTransmission& satellite,

@@ -698,12 +698,21 @@ Eigen::Vector3d read_position(const std::string& path) {
   return geo::geodetic_to_ecef(g);
 }
 
+// The Septentrio rover: navigation, observations, the surveyed marker (ECEF).
+struct SeptentrioRover {
+  std::string dir = test::shared_data("gnss/septentrio_static/");
+  rtk::Navigation nav = rtk::read_rinex_nav({dir + "base.nav"});
+  rtk::ObservationFile obs = rtk::read_rinex_obs(dir + "rover.obs", &nav);
+  Eigen::Vector3d truth = read_position(dir + "rover_position.txt");
+};
+
 TEST(GnssSolverRealData, SeptentrioAgainstSppAndRtklib) {
   LIVGO_REQUIRE_SHARED_DATA("gnss/septentrio_static/rover.obs");
-  const std::string dir = test::shared_data("gnss/septentrio_static/");
-  const rtk::Navigation nav = rtk::read_rinex_nav({dir + "base.nav"});
-  const rtk::ObservationFile obs = rtk::read_rinex_obs(dir + "rover.obs", &nav);
-  const Eigen::Vector3d truth = read_position(dir + "rover_position.txt");
+  const SeptentrioRover rover;
+  const std::string& dir = rover.dir;
+  const rtk::Navigation& nav = rover.nav;
+  const rtk::ObservationFile& obs = rover.obs;
+  const Eigen::Vector3d& truth = rover.truth;
   GnssSolverOptions single;
   single.iono_free = IonoFreeChoice::off;
   single.mode = SolveMode::spp;
@@ -758,10 +767,10 @@ TEST(GnssSolverRealData, SeptentrioL1WithTheLevelledIonosphere) {
   // the 2024 ionosphere's 2.5 m northward Klobuchar residual goes without the iono-free
   // combination's noise.
   LIVGO_REQUIRE_SHARED_DATA("gnss/septentrio_static/rover.obs");
-  const std::string dir = test::shared_data("gnss/septentrio_static/");
-  const rtk::Navigation nav = rtk::read_rinex_nav({dir + "base.nav"});
-  const rtk::ObservationFile obs = rtk::read_rinex_obs(dir + "rover.obs", &nav);
-  const Eigen::Vector3d truth = read_position(dir + "rover_position.txt");
+  const SeptentrioRover rover;
+  const rtk::Navigation& nav = rover.nav;
+  const rtk::ObservationFile& obs = rover.obs;
+  const Eigen::Vector3d& truth = rover.truth;
   GnssSolverOptions options;
   options.iono_free = IonoFreeChoice::off;
   options.mode = SolveMode::spp;

@@ -134,13 +134,15 @@ TEST(IonosphereLeveller, BatchGivesEveryEpochTheWholeArcsLevel) {
     epochs.push_back(e);
   }
   IonosphereLeveller running(enabled());
+  IonosphereLeveller first_pass(enabled());  // observe(): the same arcs, nothing written
   std::vector<double> running_values;
   for (GnssEpoch e : epochs) {
+    first_pass.observe(e, navigation);
     running.annotate(e, navigation);
     running_values.push_back(e.observations[0].ionosphere_l1_m);
   }
   IonosphereLeveller batch(enabled());
-  batch.use_final_levels(running.final_levels());
+  batch.use_final_levels(first_pass.final_levels());
   for (int k = 0; k < 60; ++k) {
     GnssEpoch e = epochs[static_cast<size_t>(k)];
     batch.annotate(e, navigation);
@@ -150,11 +152,6 @@ TEST(IonosphereLeveller, BatchGivesEveryEpochTheWholeArcsLevel) {
     EXPECT_NEAR(v, running_values[static_cast<size_t>(last_of_arc)], 1e-6) << k;
   }
   EXPECT_EQ(batch.arcs_levelled(), 2);
-  // An epoch already annotated keeps its value.
-  GnssEpoch e = epoch_at(61, 3.0);
-  e.observations[0].ionosphere_l1_m = 1.25;
-  batch.annotate(e, navigation);
-  EXPECT_EQ(e.observations[0].ionosphere_l1_m, 1.25);
 }
 
 TEST(IonosphereCorrection, CombinesKlobucharAndTheLevelledEstimateByTheirVariances) {
