@@ -61,6 +61,10 @@ voxel_map:
   max_layer: 2
   layer_min_points: [5, 5, 5, 5, 5]
   planar_threshold: 0.0025
+  # FAST-LIVO2 uses one threshold for every octree layer; kept until a real M3DGR run says
+  # otherwise (scaled by 0.25 per layer, the 0.125 m leaves would ask 1.25 cm of thickness
+  # against 2 cm of range noise).
+  planar_threshold_layer_scale: 1.0
   max_points_per_voxel: 50
 lidar_update:
   range_sigma_m: 0.02

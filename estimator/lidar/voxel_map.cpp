@@ -40,6 +40,8 @@ void validate(const VoxelMapOptions& o) {
   require(!o.layer_min_points.empty(), "layer_min_points must not be empty");
   for (const int n : o.layer_min_points) require(n >= 1, "layer_min_points must be >= 1");
   require(o.planar_threshold >= 0.0, "planar_threshold must be >= 0");
+  require(o.planar_threshold_layer_scale > 0.0 && o.planar_threshold_layer_scale <= 1.0,
+          "planar_threshold_layer_scale must be in (0, 1]");
   require(o.min_spread_ratio >= 0.0 && o.min_spread_ratio <= 1.0,
           "min_spread_ratio must be in [0, 1]");
   require(o.refit_every >= 1, "refit_every must be >= 1");
@@ -118,6 +120,8 @@ void VoxelMapOptions::bind(ConfigSection& s) {
   if (s.reading()) layer_min_points = to_counts(min_points);
   s.field("planar_threshold", planar_threshold,
           "plane when the smallest scatter eigenvalue is below this, m^2");
+  s.field("planar_threshold_layer_scale", planar_threshold_layer_scale,
+          "each octree layer's planar threshold is its parent's times this (1: the same at all)");
   s.field("min_spread_ratio", min_spread_ratio,
           "a plane needs middle/largest eigenvalue at least this (rejects single scan rings)");
   s.field("refit_every", refit_every, "refit a plane after this many new points");
@@ -251,7 +255,9 @@ struct VoxelMap::Node {
     fitted = true;
     new_points = 0;
     PlaneFit f = fit_plane(points);
-    const bool thin = f.valid && f.eigenvalues(0) < o.planar_threshold;
+    const bool thin =
+        f.valid && f.eigenvalues(0) < o.planar_threshold *
+                                          std::pow(o.planar_threshold_layer_scale, layer);
     if (thin && f.eigenvalues(1) >= o.min_spread_ratio * f.eigenvalues(2)) {
       plane = std::make_unique<PlaneFit>(std::move(f));
       return;

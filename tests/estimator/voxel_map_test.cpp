@@ -149,6 +149,52 @@ TEST(VoxelMap, OctreeSplitSeparatesWallAndFloor) {
   EXPECT_EQ(flat.plane_count(), 0u);
 }
 
+// A wall and a floor meeting at an edge along y near a corner of a 1 m root voxel, two octree
+// layers: the root and its 0.5 m child on the edge are thick enough to split, and the 0.25 m
+// leaves on the edge hold both surfaces (smallest eigenvalue about 0.0026 m^2). Under
+// FAST-LIVO2's one threshold for all layers (scale 1) such a leaf passes as a plane across the
+// corner, tilted at random along the edge, which gives the point-to-plane update information
+// along y that the geometry does not have. With the threshold scaled per layer it is no plane.
+int corner_chamfer_matches(double layer_scale) {
+  VoxelMapOptions o;
+  o.voxel_size = 1.0;
+  o.max_layer = 2;
+  o.planar_threshold = 0.01;
+  o.planar_threshold_layer_scale = layer_scale;
+  VoxelMap map(o);
+  const double sigma = 0.005, edge = 0.02;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> along(0.0, 1.0), across(edge, 1.0);
+  std::vector<MapPoint> points;
+  for (int i = 0; i < 20000; ++i) {
+    points.push_back({Eigen::Vector3d(edge, along(rng), across(rng)) + gaussian3(rng, sigma),
+                      isotropic(sigma)});
+    points.push_back({Eigen::Vector3d(across(rng), along(rng), edge) + gaussian3(rng, sigma),
+                      isotropic(sigma)});
+  }
+  map.insert(points);
+  int chamfers = 0;
+  for (double y = 0.05; y < 1.0; y += 0.05) {
+    for (const double d : {0.02, 0.05, 0.1, 0.2}) {
+      for (const Eigen::Vector3d& q : {Eigen::Vector3d(edge, y, edge + d),
+                                       Eigen::Vector3d(edge + d, y, edge)}) {
+        const auto m = map.match(q, isotropic(sigma));
+        if (m && angle_deg(m->normal, Eigen::Vector3d::UnitX()) > 20.0 &&
+            angle_deg(m->normal, Eigen::Vector3d::UnitZ()) > 20.0) {
+          ++chamfers;
+        }
+      }
+    }
+  }
+  return chamfers;
+}
+
+TEST(VoxelMap, NoLeafOnACornerIsAPlane) {
+  EXPECT_EQ(corner_chamfer_matches(VoxelMapOptions{}.planar_threshold_layer_scale), 0);
+  const int fixed = corner_chamfer_matches(1.0);
+  EXPECT_GT(fixed, 5) << "the case the scaling is for";
+}
+
 // ---- 3. The plane covariance matches Monte Carlo --------------------------------------------
 
 double relative_error(const Eigen::Matrix3d& sample, const Eigen::Matrix3d& predicted) {
@@ -507,6 +553,9 @@ TEST(VoxelMapOptions, ConstructorRejectsUnusableOptions) {
   EXPECT_THROW(VoxelMap{o}, Error);
   o = VoxelMapOptions{};
   o.max_layer = -1;
+  EXPECT_THROW(VoxelMap{o}, Error);
+  o = VoxelMapOptions{};
+  o.planar_threshold_layer_scale = 0.0;
   EXPECT_THROW(VoxelMap{o}, Error);
   EXPECT_NO_THROW(VoxelMap{VoxelMapOptions{}});
 }
