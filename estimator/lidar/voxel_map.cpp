@@ -119,7 +119,7 @@ void VoxelMapOptions::bind(ConfigSection& s) {
           "points a voxel needs to fit a plane, per layer from the root; last entry reused");
   if (s.reading()) layer_min_points = to_counts(min_points);
   s.field("planar_threshold", planar_threshold,
-          "plane when the smallest scatter eigenvalue is below this, m^2");
+          "a root voxel is a plane when its smallest scatter eigenvalue is below this, m^2");
   s.field("planar_threshold_layer_scale", planar_threshold_layer_scale,
           "each octree layer's planar threshold is its parent's times this (1: the same at all)");
   s.field("min_spread_ratio", min_spread_ratio,

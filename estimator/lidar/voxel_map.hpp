@@ -24,13 +24,14 @@ struct VoxelMapOptions {
   // Points a voxel needs to fit a plane, per layer (root = index 0); the last entry is reused
   // for deeper layers.
   std::vector<int> layer_min_points{5, 5, 5, 5, 5};
-  // A voxel is a plane when the smallest eigenvalue of its point scatter is below this, m^2.
+  // A root voxel is a plane when the smallest eigenvalue of its point scatter is below this,
+  // m^2 (deeper layers: see the next option).
   double planar_threshold = 0.01;
   // Each octree layer's threshold is its parent's times this. An eigenvalue scales with the
   // voxel's edge squared, so 0.25 asks the same thickness relative to the voxel at every layer.
   // 1 is FAST-LIVO2's one threshold for all layers, which every leaf a quarter of a 0.5 m root
-  // passes whatever its shape (its largest possible eigenvalue is below 0.01 m^2): a leaf on a
-  // corner becomes a 45-degree "plane" with a random tilt along the edge, and in a plain
+  // passes whatever its shape (a smallest eigenvalue is at most edge^2 / 4, 0.004 m^2): a leaf
+  // on a corner becomes a 45-degree "plane" with a random tilt along the edge, and in a plain
   // corridor those were most of the LiDAR's information along the axis.
   double planar_threshold_layer_scale = 0.25;
   // A plane also needs a two-dimensional spread: middle over largest eigenvalue at least
