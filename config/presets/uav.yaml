@@ -16,14 +16,8 @@ lidar_update:
 # ATE 1.23 m, against 0.36 / 0.46 m held), a pull the GNSS-only filter does not show (+0.1 m).
 gnss:
   map_offset_walk_vertical_m: 0.0
-  # Pseudorange errors in open sky are receiver noise and a slow atmosphere residual common to
-  # all satellites, not multipath (nothing reflects within reach of a flight 75 m up), so
-  # successive epochs are nearly independent: 1 s instead of the default 30 s, in which a
-  # ground vehicle's multipath stays correlated. Simulated 300 s flight, seed 1: ENU 0.61 ->
-  # 0.51 m, ATE 0.44 -> 0.28 m (3 s: 0.53 / 0.33; 0.3 s: 0.58 / 0.33). The same on the urban
-  # drive (3 s) is worse: 0.64 / 0.11 -> 0.69 / 0.14 m.
-  bootstrap_filter:
-    code_correlation_time_s: 1.0
+  # (The 1 s code correlation this preset used to set, measured here first: ENU 0.61 -> 0.51 m,
+  # ATE 0.44 -> 0.28 m on the simulated flight, is the fusion's default now.)
   # The time offset stays where the bootstrap's velocity fit put it (0.1205 s on the simulated
   # flight, truth 0.12): re-fitted over the last 60 s, a window that holds one turn of a
   # racetrack, it followed that turn's systematic misfit 30 ms away (0.150-0.157 s after the

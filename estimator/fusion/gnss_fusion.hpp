@@ -49,6 +49,14 @@ enum class Rejection : std::uint8_t {
 };
 const char* to_string(Rejection rejection);
 
+// The fusion's GNSS-only filter defaults: gnss::GnssFilterOptions with a 1 s code correlation
+// (see GnssFusionOptions::bootstrap_filter).
+inline gnss::GnssFilterOptions fusion_filter_options() {
+  gnss::GnssFilterOptions o;
+  o.code_correlation_time_s = 1.0;
+  return o;
+}
+
 // YAML section `gnss`.
 struct GnssFusionOptions {
   bool enable = false;
@@ -146,7 +154,15 @@ struct GnssFusionOptions {
   double lidar_min_information = 0.0;
 
   gnss::SppOptions spp;                     // screening (masks, RAIM), bootstrap and updates
-  gnss::GnssFilterOptions bootstrap_filter; // GNSS-only filter before the georeference
+  // GNSS-only filter before the georeference (and, with refine_alignment, the positions the
+  // alignment is refined on); its code_correlation_time_s also weights the fusion's own
+  // pseudorange rows. 1 s here against gnss_solve's 30 s: with 30 s at 10 Hz every epoch's
+  // codes count 1/300, so the filter kept its first SPP fix for tens of seconds (urban seed 2:
+  // a first fix 2.6 m high, the georeference 2.5 m high, the run's ENU 2.03 m), while the
+  // simulated receiver's raw code (as u-blox RAWX, not carrier-smoothed) is white from epoch
+  // to epoch to 1-2 m. ENU / ATE on the simulator's logs: README "GNSS fusion". A receiver
+  // that smooths its code with the carrier wants the long correlation back.
+  gnss::GnssFilterOptions bootstrap_filter = fusion_filter_options();
   // Every epoch, before anything else: single-frequency codes corrected by the ionosphere the
   // second frequency's carrier levels (on the simulator's logs ENU 0.92 -> 0.56 m on campus,
   // 0.64 -> 0.40 urban, 0.42 -> 0.32 UAV; README "GNSS fusion").

@@ -196,6 +196,47 @@ TEST(GnssFilter, TracksANoisyDriveToDecimetres) {
   EXPECT_LT(e.displacement_rms, 0.015);
 }
 
+// A 10 Hz receiver whose first epoch is simulated 3 m above the track (a first SPP fix that
+// far off, as the urban drive's seed 2 had, 2.6 m): with the code weighted as correlated over
+// 30 s each epoch counts 1/300 and the filter still sits metres high 15 s later; with the
+// fusion's 1 s it has come down to the track. (The simulator's code noise is white from epoch
+// to epoch, which is what 1 s assumes.)
+double height_error_after_a_high_first_fix(double code_correlation_time_s) {
+  sim::GnssSimOptions o = clean_sky();
+  o.rate_hz = 10;
+  const Constellation& c = constellation();
+  sim::GnssSimulator simulator(o, c.nav);
+  const Eigen::Vector3d v = velocity_ecef();
+  const Eigen::Vector3d up = nagoya().rotation_from_ecef().row(2).transpose();
+  GnssFilterOptions options;
+  options.code_correlation_time_s = code_correlation_time_s;
+  GnssFilter filter(*c.nav, SppOptions{}, options);
+  double sum = 0.0;
+  int n = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double t = 0.1 * i;
+    const Eigen::Vector3d truth = nagoya().origin_ecef() + v * t;
+    const Eigen::Vector3d simulated_at = i == 0 ? Eigen::Vector3d(truth + 3.0 * up) : truth;
+    const sim::GnssSimEpoch e = simulator.simulate(c.start.add_seconds(t), simulated_at, v, {});
+    const FilterEpoch f = filter.process(e.epoch);
+    if (i >= 150 && f.valid()) {  // 15-20 s
+      sum += (f.position_ecef - truth).dot(up);
+      ++n;
+    }
+  }
+  EXPECT_GT(n, 40);
+  return sum / std::max(1, n);
+}
+
+TEST(GnssFilter, AFirstFixOffTheTrackDoesNotHoldA10HzFilter) {
+  const double fusion = height_error_after_a_high_first_fix(1.0);
+  const double thirty = height_error_after_a_high_first_fix(30.0);
+  std::printf("first fix 3 m high, mean height error 15-20 s later: 1 s %.2f m, 30 s %.2f m\n",
+              fusion, thirty);
+  EXPECT_LT(std::abs(fusion), 0.5);
+  EXPECT_GT(thirty, 1.0);
+}
+
 TEST(GnssFilter, TdcpMakesTheTrackSmootherThanDopplerAlone) {
   const std::vector<sim::GnssSimEpoch> truth = drive(clean_sky(), 180);
   const TrackError with = track_error(run_filter(truth), truth);
