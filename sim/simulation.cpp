@@ -226,16 +226,21 @@ RigOptions rig_for(const SimulationOptions& o) {
 
 // Estimator settings a user picks for the platform (README "LIO accuracy"): config/presets/
 // compiled in. Fixed-wing flights (uav.yaml: ground 75-150 m away, where 0.5 m voxels hold a
-// point or two per scan) and handheld rigs (handheld.yaml: indoor corridors without GNSS).
+// point or two per scan), handheld rigs (handheld.yaml: indoor corridors without GNSS) and
+// ground vehicles (vehicle.yaml: the run smoothed backwards).
 std::string platform_preset_yaml(MotionStyle style) {
-  const char* name = style == MotionStyle::fixed_wing ? "uav"
-                     : style == MotionStyle::handheld ? "handheld"
-                                                      : nullptr;
+  const char* name = nullptr;
+  const char* platform = nullptr;
+  switch (style) {
+    case MotionStyle::fixed_wing: name = "uav"; platform = "fixed-wing flight"; break;
+    case MotionStyle::handheld: name = "handheld"; platform = "handheld rig"; break;
+    case MotionStyle::vehicle: name = "vehicle"; platform = "ground vehicle"; break;
+    case MotionStyle::stationary: return "";
+  }
   if (!name) return "";
   for (const auto& [preset, text] : platform_presets()) {
     if (preset == name) {
-      return std::string("\n# config/presets/") + name + ".yaml, for a " +
-             (style == MotionStyle::fixed_wing ? "fixed-wing flight" : "handheld rig") + ":\n" +
+      return std::string("\n# config/presets/") + name + ".yaml, for a " + platform + ":\n" +
              text;
     }
   }
