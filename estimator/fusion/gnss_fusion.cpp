@@ -464,7 +464,8 @@ Eigen::Vector3d GnssFusion::lever_arm_in_use() const {
   Eigen::Vector3d lever = lever_arm_guess_;
   if (!e.ok) return lever;
   for (int i = 0; i < 3; ++i) {
-    if (std::sqrt(std::max(0.0, e.covariance(i, i))) <= calibration.apply_max_sigma_m) lever[i] = e.lever_arm[i];
+    const double sigma = std::sqrt(std::max(0.0, e.covariance(i, i)));
+    if (sigma <= calibration.apply_max_sigma_m) lever[i] = e.lever_arm[i];
   }
   return lever;
 }

@@ -2,9 +2,8 @@
 
 #include <cmath>
 #include <map>
-#include <optional>
-#include <sstream>
 #include <set>
+#include <sstream>
 
 namespace livgo::gnss {
 
@@ -44,7 +43,8 @@ void add_exclusions(ExclusionCounts& total, const ExclusionCounts& e) {
 const char* to_string(SolveMode mode) { return mode == SolveMode::spp ? "spp" : "filter"; }
 
 void GnssSolverOptions::bind(ConfigSection& s) {
-  s.field("mode", mode, EnumNames<SolveMode>{{"spp", SolveMode::spp}, {"filter", SolveMode::filter}},
+  s.field("mode", mode,
+          EnumNames<SolveMode>{{"spp", SolveMode::spp}, {"filter", SolveMode::filter}},
           "spp: per-epoch least squares; filter: EKF over position, velocity and clocks");
   s.field("iono_free", iono_free,
           EnumNames<IonoFreeChoice>{{"auto", IonoFreeChoice::automatic},
@@ -176,15 +176,14 @@ GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
     leveller.use_final_levels(first.final_levels());
   }
   std::map<std::string, int> failures;  // epochs without a solution, by status
+  GnssEpoch levelled;  // a copy that carries the levelled ionosphere, its storage reused
   for (size_t i = 0; i < n; ++i) {
     if (cancel) cancel->throw_if_cancelled();
-    // Copied only to carry the levelled ionosphere.
-    std::optional<GnssEpoch> levelled;
     if (options.levelled_ionosphere.enable) {
       levelled = observations.epochs[i];
-      leveller.annotate(*levelled, navigation);
+      leveller.annotate(levelled, navigation);
     }
-    const GnssEpoch& epoch = levelled ? *levelled : observations.epochs[i];
+    const GnssEpoch& epoch = options.levelled_ionosphere.enable ? levelled : observations.epochs[i];
     GnssSolution solution;
     if (options.mode == SolveMode::spp) {
       solution = solution_from_spp(solve_spp(epoch, navigation, spp_options));
@@ -212,8 +211,9 @@ GnssSolveResult solve_gnss(const rtk::ObservationFile& observations,
                    summary.counts[static_cast<size_t>(MeasurementType::pseudorange)].accepted();
   if (n > 0 && summary.solutions == 0 && e.no_ephemeris > 0 && e.no_ephemeris * 2 >= seen) {
     summary.messages.push_back(
-        "no broadcast ephemeris matches the observations (" + observations.epochs.front().t.to_iso_gpst() +
-        " to " + observations.epochs.back().t.to_iso_gpst() +
+        "no broadcast ephemeris matches the observations (" +
+        observations.epochs.front().t.to_iso_gpst() + " to " +
+        observations.epochs.back().t.to_iso_gpst() +
         " GPST): the navigation file is for another time or other satellites");
   }
   if (summary.epochs > summary.solutions) {

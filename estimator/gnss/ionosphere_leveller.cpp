@@ -104,12 +104,12 @@ std::map<SatelliteId, IonosphereLeveller::Estimate> IonosphereLeveller::add(
     const double d = gf_code - gf_phase;
     Arc& arc = arcs_[sat];
     const bool lost_lock = (a->observation->lli & 1) || (b->observation->lli & 1);
-    const bool restart = arc.n == 0 || arc.first != a->observation->code ||
+    const bool restart = arc.level.n == 0 || arc.first != a->observation->code ||
                          arc.second != b->observation->code || lost_lock ||
                          diff_seconds(epoch.t, arc.last) > options_.max_gap_s ||
                          std::abs(gf_phase - arc.last_gf_phase_m) > options_.slip_m;
     if (restart) {
-      if (arc.n > 0) record_finished(sat, arc);
+      if (arc.level.n > 0) record_finished(sat, arc);
       arc = Arc{};
       arc.first = a->observation->code;
       arc.second = b->observation->code;
@@ -118,13 +118,15 @@ std::map<SatelliteId, IonosphereLeveller::Estimate> IonosphereLeveller::add(
     }
     arc.last = epoch.t;
     arc.last_gf_phase_m = gf_phase;
-    ++arc.n;
-    const double delta = d - arc.mean;
-    arc.mean += delta / arc.n;
-    arc.m2 += delta * (d - arc.mean);
+    ArcLevel& running = arc.level;
+    ++running.n;
+    const double delta = d - running.mean;
+    running.mean += delta / running.n;
+    running.m2 += delta * (d - running.mean);
+    running.span_s = diff_seconds(epoch.t, arc.start);
     const int min_epochs = std::max(2, options_.min_epochs);
     // The level: the running one, or in the second batch pass the whole arc's.
-    ArcLevel level{arc.n, arc.mean, arc.m2, diff_seconds(epoch.t, arc.start)};
+    ArcLevel level = running;
     if (final_) {
       const auto it = final_->find(sat);
       if (it == final_->end() || arc.index < 0 ||
@@ -134,7 +136,7 @@ std::map<SatelliteId, IonosphereLeveller::Estimate> IonosphereLeveller::add(
       level = it->second[static_cast<size_t>(arc.index)];
     }
     if (level.n < min_epochs) continue;
-    if (arc.n == (final_ ? 1 : min_epochs)) ++arcs_levelled_;
+    if (running.n == (final_ ? 1 : min_epochs)) ++arcs_levelled_;
     const double gamma_minus_1 =
         (a->frequency_hz * a->frequency_hz) / (b->frequency_hz * b->frequency_hz) - 1.0;
     const double spread = std::max(options_.min_spread_m, std::sqrt(level.m2 / (level.n - 1)));
@@ -153,7 +155,7 @@ void IonosphereLeveller::store(FinalLevels& levels, SatelliteId sat, const Arc& 
   auto& list = levels[sat];
   const auto i = static_cast<size_t>(arc.index);
   if (list.size() <= i) list.resize(i + 1);
-  list[i] = ArcLevel{arc.n, arc.mean, arc.m2, diff_seconds(arc.last, arc.start)};
+  list[i] = arc.level;
 }
 
 void IonosphereLeveller::record_finished(SatelliteId sat, const Arc& arc) {

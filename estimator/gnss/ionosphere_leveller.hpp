@@ -97,9 +97,8 @@ class IonosphereLeveller {
     Time last;
     Time start;
     double last_gf_phase_m = 0.0;
-    int n = 0;
-    double mean = 0.0, m2 = 0.0;  // of GF_code - GF_phase (Welford)
-    int index = -1;               // of this satellite's arcs, from 0
+    ArcLevel level;  // of GF_code - GF_phase so far (Welford), span to `last`
+    int index = -1;  // of this satellite's arcs, from 0
   };
   struct Estimate {
     double delay_l1_m, sigma_l1_m;
