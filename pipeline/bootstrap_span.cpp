@@ -10,6 +10,7 @@ namespace livgo::pipeline {
 SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
                                          const eval::Trajectory& trajectory,
                                          const std::vector<Eigen::Matrix3d>& position_covariances,
+                                         const std::vector<double>& lidar_information,
                                          const Eigen::Vector3d& join_shift_G,
                                          const fusion::SpanSmootherOptions& options) {
   const auto& a = g.alignment;
@@ -21,7 +22,11 @@ SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
         (a.E_R_G * position_covariances[k] * a.E_R_G.transpose()).diagonal();
     fusion::SpanNode n;
     n.t_s = trajectory.poses[k].time.seconds();
-    if (k > 0) n.drift_variance = variance - previous;
+    n.lidar_information = k < lidar_information.size() ? lidar_information[k] : 0.0;
+    if (k > 0) {
+      n.drift_variance = variance - previous;
+      n.displacement = a.E_R_G * (trajectory.poses[k].position - trajectory.poses[k - 1].position);
+    }
     previous = variance;
     nodes.push_back(n);
   }

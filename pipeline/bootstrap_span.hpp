@@ -17,12 +17,14 @@ struct SpanCorrection {
   int fixes = 0;
 };
 
-// `trajectory` in LIVO time (G); `position_covariances` the filter's, per pose, in G.
+// `trajectory` in LIVO time (G); `position_covariances` the filter's, per pose, in G;
+// `lidar_information` the frames' smoothed position lambda_min, per pose.
 // `join_shift_G`: what the outputs moved the first pose after the georeference by (the
 // smoother's change there), so that the span still joins it.
 SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
                                          const eval::Trajectory& trajectory,
                                          const std::vector<Eigen::Matrix3d>& position_covariances,
+                                         const std::vector<double>& lidar_information,
                                          const Eigen::Vector3d& join_shift_G = Eigen::Vector3d::Zero(),
                                          const fusion::SpanSmootherOptions& options = {});
 

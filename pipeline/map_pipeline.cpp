@@ -32,6 +32,11 @@ void MapOutputOptions::bind(ConfigSection& s) {
           "the bootstrap's GNSS positions' error from epoch to epoch, m");
   s.field("bootstrap_fix_bias_walk_m", bootstrap_span.fix_bias_walk_m_per_sqrt_s,
           "how fast their slow error moves, m/sqrt(s); negative: white at their own sigma");
+  s.field("bootstrap_odometry_scale_walk", bootstrap_span.odometry_scale_walk_per_sqrt_m,
+          "how fast the odometry's scale error before the georeference moves, 1/sqrt(m), "
+          "on frames of weak LiDAR (0: no scale error)");
+  s.field("bootstrap_weak_lidar_information", bootstrap_span.weak_lidar_information,
+          "those frames: smoothed position lambda_min below this, m^-2");
 }
 
 MapOptions load_map_options(const std::string& path, const std::vector<std::string>& overrides) {
@@ -296,6 +301,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   FrameTable frames(folder.file("frames.csv"));
   eval::Trajectory trajectory;
   std::vector<Eigen::Matrix3d> position_covariances;  // per trajectory pose, G
+  std::vector<double> lidar_information;              // per trajectory pose, m^-2
   std::vector<double> frame_ms;
   size_t degenerate = 0, measured = 0;
   std::optional<Time> first_t, last_t;
@@ -335,6 +341,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
       trajectory.poses.push_back(pose);
       position_covariances.push_back(
           r.covariance.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
+      lidar_information.push_back(r.degeneracy.smoothed_position);
     }
     fusion::GnssEpochReport g;
     while (estimator.pop_gnss_report(g)) {
@@ -458,7 +465,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     const fusion::Georeference& g = *fusion->georeference();
     SpanCorrection bootstrap_span;
     if (options.output.smooth_bootstrap) {
-      bootstrap_span = bootstrap_span_correction(g, trajectory, position_covariances,
+      bootstrap_span = bootstrap_span_correction(g, trajectory, position_covariances, lidar_information,
                                                  smoothing.first_change_G, options.output.bootstrap_span);
     }
     eval::Trajectory enu;

@@ -7,12 +7,13 @@
 namespace livgo::fusion {
 namespace {
 
-using Vec2 = Eigen::Vector2d;  // per axis: the correction, the fixes' slow error
-using Mat2 = Eigen::Matrix2d;
+// Per axis: the correction, the fixes' slow error, the odometry's scale error.
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
 
-void update(Vec2& x, Mat2& P, const Eigen::RowVector2d& h, double z, double r) {
+void update(Vec3& x, Mat3& P, const Eigen::RowVector3d& h, double z, double r) {
   const double s = h * P * h.transpose() + r;
-  const Vec2 k = P * h.transpose() / s;
+  const Vec3 k = P * h.transpose() / s;
   x += k * (z - h * x);
   P -= k * h * P;
   P = 0.5 * (P + P.transpose());
@@ -44,17 +45,26 @@ std::vector<Eigen::Vector3d> smooth_span_corrections(const std::vector<SpanNode>
   // The correction and the fixes' slow error are unknown at the start: the fixes give their
   // sum, the end the correction.
   constexpr double kFree = 1e6;
-  const Eigen::RowVector2d fix_row(1.0, slow_error ? 1.0 : 0.0), end_row(1.0, 0.0);
-  std::vector<Vec2> xf(n), xp(n);
-  std::vector<Mat2> pf(n), pp(n);
+  const Eigen::RowVector3d fix_row(1.0, slow_error ? 1.0 : 0.0, 0.0), end_row(1.0, 0.0, 0.0);
+  const double scale_walk2 =
+      options.odometry_scale_walk_per_sqrt_m * options.odometry_scale_walk_per_sqrt_m;
+  std::vector<Vec3> xf(n), xp(n);
+  std::vector<Mat3> pf(n), pp(n), transition(n, Mat3::Identity());
   for (int axis = 0; axis < 3; ++axis) {
-    Vec2 x = Vec2::Zero();
-    Mat2 P = Mat2::Zero();
+    Vec3 x = Vec3::Zero();
+    Mat3 P = Mat3::Zero();
     P(0, 0) = kFree;
     double last_fix_variance = -1.0;  // none yet: the slow error is zero until the first fix
     for (size_t k = 0; k < n; ++k) {
       if (k > 0) {
+        Mat3& F = transition[k];
+        F(0, 2) = nodes[k].displacement[axis];
+        x = F * x;
+        P = F * P * F.transpose();
         P(0, 0) += std::max(0.0, nodes[k].drift_variance[axis]);
+        if (nodes[k].lidar_information < options.weak_lidar_information) {
+          P(2, 2) += scale_walk2 * nodes[k].displacement.norm();
+        }
         if (last_fix_variance >= 0.0) P(1, 1) += walk2 * (nodes[k].t_s - nodes[k - 1].t_s);
       }
       if (slow_error) {
@@ -77,12 +87,13 @@ std::vector<Eigen::Vector3d> smooth_span_corrections(const std::vector<SpanNode>
       xf[k] = x;
       pf[k] = P;
     }
-    // Backward pass (the transition is the identity); the pseudo-inverse, because a node with
-    // no growth after it has a singular prediction and shares its successor's correction.
-    Vec2 xs = xf[n - 1];
+    // Backward pass; the pseudo-inverse, because a node with no growth after it has a singular
+    // prediction and shares its successor's correction.
+    Vec3 xs = xf[n - 1];
     out[n - 1][axis] = xs[0];
     for (size_t k = n - 1; k-- > 0;) {
-      const Mat2 gain = pf[k] * pp[k + 1].completeOrthogonalDecomposition().pseudoInverse();
+      const Mat3 gain = pf[k] * transition[k + 1].transpose() *
+                        pp[k + 1].completeOrthogonalDecomposition().pseudoInverse();
       xs = xf[k] + gain * (xs - xp[k + 1]);
       out[k][axis] = xs[0];
     }

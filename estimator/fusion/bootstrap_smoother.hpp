@@ -15,6 +15,16 @@
 // leave to the end's join (it is what the GNSS-only filter is off by). Treated as white, at
 // the filter's metre-level sigma, the fixes could only average over seconds and the odometry's
 // dead-reckoned wobble passed through (open field: 0.6 m in 2 s).
+//
+// The odometry's variance says nothing of a scale error: the urban drive's launch (a small map,
+// 1300-7000 m^-2 along the street) read the speed 2.5 % low for 6 s, 0.9 m, while the filter's
+// variance barely grew. So the correction also grows by a scale error of the odometry's own
+// displacement, per axis (c_k = c_{k-1} + s_{k-1} * displacement_k); the scale error is zero
+// at the start and random-walks with the distance travelled on the frames whose LiDAR
+// information is weak (the launch's
+// 2000-11000 m^-2; the campus square's 7e4-2e5 holds its scale: a scale free there followed the
+// fixes' slow drift, 0.19 m at the start), and the fixes' trend over the distance driven
+// reads it.
 #include <Eigen/Core>
 #include <vector>
 
@@ -25,6 +35,10 @@ struct SpanNode {
   // Per ENU axis: how much the odometry's position variance grew since the previous node, m^2
   // (ignored for the first node).
   Eigen::Vector3d drift_variance = Eigen::Vector3d::Zero();
+  // The odometry's displacement since the previous node, ENU, m (ignored for the first node).
+  Eigen::Vector3d displacement = Eigen::Vector3d::Zero();
+  // The LiDAR's smoothed position lambda_min on this frame, m^-2 (DegeneracyMeasure).
+  double lidar_information = 0.0;
 };
 
 struct SpanFix {
@@ -40,6 +54,12 @@ struct SpanSmootherOptions {
   // re-initialised, a gap) frees the slow error by that growth too. Negative: no slow part,
   // each fix white at its own variance (the first version).
   double fix_bias_walk_m_per_sqrt_s = 0.03;
+  // The odometry's scale error walks at this rate per metre travelled, 1/sqrt(m), on the
+  // nodes whose lidar_information is below weak_lidar_information (0: no scale state). Per
+  // metre, not per second: standing still (lambda_min 0 before the first scans move) frees
+  // nothing. 0.004: 2.5 % over the launch's 40 m.
+  double odometry_scale_walk_per_sqrt_m = 0.004;
+  double weak_lidar_information = 20000.0;
 };
 
 // One correction per node. A fix counts at the node nearest in time, when within `max_gap_s`.

@@ -132,6 +132,38 @@ TEST(BootstrapSmoother, AFixWhoseVarianceJumpsFreesTheSlowError) {
   for (size_t k = 0; k < nodes.size(); ++k) EXPECT_LT(c[k].x(), 0.15) << nodes[k].t_s;
 }
 
+// The urban drive's launch: the odometry holds its variance (the LiDAR claims centimetres, at
+// `information` m^-2) but reads the distance 2.5 % short while it accelerates along x for 10 s;
+// the GNSS-only positions see the true shape to a few centimetres. Returns the error of the
+// start's correction (standing still: the true correction is 0, the end's is 1.25 m).
+double launch_start_error(const SpanSmootherOptions& options, double information) {
+  auto nodes = nodes_over(12.0, [](double) { return 0.0; });
+  auto true_x = [](double t) { return t < 2.0 ? 0.0 : 0.5 * 1.0 * (t - 2.0) * (t - 2.0); };
+  const double short_by = 0.025;
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    nodes[k].lidar_information = information;
+    if (k == 0) continue;
+    const double t0 = nodes[k - 1].t_s - 100.0, t1 = nodes[k].t_s - 100.0;
+    nodes[k].displacement.x() = (1.0 - short_by) * (true_x(t1) - true_x(t0));
+  }
+  // The correction (truth - odometry) is short_by * true_x(t); the end is joined to it.
+  auto truth = [&](double t) { return Eigen::Vector3d(short_by * true_x(t), 0.0, 0.0); };
+  auto fixes = fixes_on(nodes, truth, 0.02, 6);
+  for (auto& f : fixes) f.variance = Eigen::Vector3d::Constant(1.0);
+  const auto c = smooth_span_corrections(nodes, fixes, truth(12.0), 1e-4, 0.05, options);
+  return std::abs(c.front().x() - truth(0.0).x());
+}
+
+TEST(BootstrapSmoother, AScaleErrorOfTheOdometryIsReadFromTheFixesWhereTheLidarIsWeak) {
+  // Most of it: the scale error is free only as the distance grows (0.11 m stays).
+  EXPECT_LT(launch_start_error(SpanSmootherOptions{}, 3000.0), 0.15);
+  SpanSmootherOptions no_scale;
+  no_scale.odometry_scale_walk_per_sqrt_m = 0.0;
+  EXPECT_GT(launch_start_error(no_scale, 3000.0), 1.0);  // the whole 1.25 m stays
+  // A strong LiDAR keeps its scale: the fixes' trend is then read as their own slow error.
+  EXPECT_GT(launch_start_error(SpanSmootherOptions{}, 1e5), 1.0);
+}
+
 TEST(BootstrapSmoother, FixesAwayFromEveryFrameAreIgnored) {
   const auto nodes = nodes_over(2.0, [](double) { return 1.0; });
   SpanFix far;
