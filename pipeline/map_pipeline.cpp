@@ -380,6 +380,12 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     if (!first_t) first_t = msg->t;
     if (request.max_duration_s && diff_seconds(msg->t, *first_t) > *request.max_duration_s) break;
     last_t = msg->t;
+    const bool skipped = request.skip_s && diff_seconds(msg->t, *first_t) < *request.skip_s;
+    if (skipped && (std::holds_alternative<ImuSample>(msg->data) ||
+                    std::holds_alternative<LidarScan>(msg->data) ||
+                    std::holds_alternative<GnssEpoch>(msg->data))) {
+      continue;
+    }
     if (auto* imu = std::get_if<ImuSample>(&msg->data)) {
       ++imu_count;
       estimator.feed_imu(*imu);

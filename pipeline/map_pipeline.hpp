@@ -72,6 +72,10 @@ struct MapRequest {
   std::string output_dir;
   bool replace_existing = false;
   std::optional<double> max_duration_s;  // process only this much log time
+  // Start this far into the log: IMU, LiDAR and GNSS epochs before it are dropped (ephemerides
+  // and ionosphere parameters are still read), so the estimator starts on whatever the
+  // platform is doing then (a moving start). max_duration_s counts from the log's start.
+  std::optional<double> skip_s;
   std::string config_yaml;               // echoed into the output as livgo.yaml
   // A cancel ends the run early but still writes what was mapped up to then (stats.json says
   // "interrupted"): Ctrl-C in the CLI. Off for the server, where a canceled job has no products.

@@ -25,6 +25,7 @@ struct MapArgs {
   std::vector<std::string> obs, nav, ubx;
   std::string output;
   double duration = 0.0;
+  double skip = 0.0;
   bool force = false;
 };
 // Progress on stderr: a bar redrawn in place on a terminal (percent of log time, stage,
@@ -99,6 +100,9 @@ void register_map_command(CLI::App& app) {
                   "output folder (created; must not exist unless --force)")
       ->required();
   cmd->add_option("--duration", args->duration, "process only the first SECONDS of the log");
+  cmd->add_option("--skip", args->skip,
+                  "start SECONDS into the log (sensor data before dropped; a moving start)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--force", args->force, "replace an existing output folder");
   cmd->callback([args] {
     ProgramOptions options = load_program_options(args->config.config_file, args->config.overrides);
@@ -110,6 +114,7 @@ void register_map_command(CLI::App& app) {
     request.output_dir = args->output;
     request.replace_existing = args->force;
     if (args->duration > 0) request.max_duration_s = args->duration;
+    if (args->skip > 0) request.skip_s = args->skip;
     request.config_yaml = to_yaml(options);
     ProgressDisplay display;
     Progress progress([&](double f, std::string_view stage) { display.progress(f, stage); });

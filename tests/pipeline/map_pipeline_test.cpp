@@ -110,6 +110,32 @@ TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
   EXPECT_EQ(cloud.size(), summary.map_points);
 }
 
+// --skip: the run starts 8 s into the log (the walker already moving), the first 8 s of sensor
+// data are not read; --duration still counts from the log's start.
+TEST(MapPipeline, SkipStartsTheRunLater) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  auto run = [&](const char* name, std::optional<double> skip) {
+    pipeline::MapRequest request;
+    request.bag_path = log + "/log.bag";
+    request.output_dir = scratch(name).string();
+    request.max_duration_s = 12.0;
+    request.skip_s = skip;
+    Progress progress;
+    CancelToken cancel;
+    pipeline::run_map(request, options_for(log), progress, cancel);
+    return eval::read_tum((fs::path(request.output_dir) / "trajectory_local.tum").string());
+  };
+  const eval::Trajectory whole = run("skip_none", std::nullopt);
+  const eval::Trajectory late = run("skip_8", 8.0);
+  ASSERT_FALSE(whole.poses.empty());
+  ASSERT_FALSE(late.poses.empty());
+  const double first = whole.poses.front().time.seconds();
+  EXPECT_GE(late.poses.front().time.seconds() - first, 7.8);
+  EXPECT_NEAR(late.poses.back().time.seconds(), whole.poses.back().time.seconds(), 0.2);
+  EXPECT_LT(late.poses.size(), whole.poses.size() / 2);
+}
+
 // The fusion end to end on the 20 s campus log: DTW and the alignment start the GNSS updates
 // once the walker has covered enough ground, and the outputs are georeferenced.
 TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
