@@ -12,6 +12,7 @@ livgo_add_library(livgo_estimator
           esikf/imu_initializer.cpp esikf/rts_smoother.cpp
           lidar/preprocess.cpp lidar/undistortion.cpp lidar/voxel_map.cpp
           lidar/point_to_plane.cpp lidar/degeneracy.cpp lidar/registration.cpp
+          lidar/start_motion.cpp
           fusion/time_calibration.cpp fusion/enu_alignment.cpp fusion/gnss_update_model.cpp
           fusion/gnss_fusion.cpp fusion/bootstrap_smoother.cpp fusion/lever_arm_calibration.cpp
           estimator.cpp

@@ -484,6 +484,9 @@ void Estimator::process_scan(const LidarScan& scan) {
   bool update_failed = false;  // the update's state was invalid: the frame lays no map
   if (!map_started_) {
     r.status = FrameStatus::first_frame;
+    if (options_.start_motion.enable && !start_checked_) first_scan_ = FirstScan{body, state_};
+  } else if (first_scan_ && check_start_motion(body, r)) {
+    update_failed = true;  // the map restarts with the next frame, undistorted at the new speed
   } else {
     const Snapshot prior = snapshot();
     lidar::PointToPlaneOptions update_options = options_.lidar_update;
@@ -566,6 +569,42 @@ void Estimator::process_scan(const LidarScan& scan) {
                                        last_imu_.gyro - state_.gyro_bias, imu_velocity_gain_});
   }
   results_.push_back(std::move(r));
+}
+
+bool Estimator::check_start_motion(const std::vector<Eigen::Vector3d>& body, FrameResult& r) {
+  const FirstScan first = std::move(*first_scan_);
+  first_scan_.reset();
+  start_checked_ = true;
+  const double dt = diff_seconds(state_.t, first.state.t);
+  if (dt <= 0.0) return false;
+  const Eigen::Matrix3d R1t = first.state.R.transpose();
+  const lidar::StartMotion m = lidar::register_start_scans(
+      first.body, body, R1t * state_.R, R1t * (state_.p - first.state.p), options_.start_motion,
+      options_.voxel_map, options_.lidar_update);
+  if (!m.measured) {
+    events_.push_back("start motion not measured at " + state_.t.to_iso_gpst() + ": " + m.reason);
+    return false;
+  }
+  const Eigen::Vector3d displacement = first.state.R * m.translation;
+  const Eigen::Vector3d velocity = displacement / dt;
+  if (velocity.norm() < options_.start_motion.min_speed_mps) return false;
+  // A moving start: the pose and velocity the scans say, the velocity's prior reset to their
+  // sigma; the two scans were undistorted as if standing, so the map starts over.
+  state_.p = first.state.p + displacement;
+  state_.v = velocity;
+  const double sv = options_.start_motion.velocity_sigma_mps;
+  covariance_.middleRows<3>(esikf::idx::vel).setZero();
+  covariance_.middleCols<3>(esikf::idx::vel).setZero();
+  covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel) = Eigen::Matrix3d::Identity() * sv * sv;
+  map_ = std::make_unique<lidar::VoxelMap>(options_.voxel_map);
+  map_started_ = false;
+  std::ostringstream msg;
+  msg << "moving start: " << velocity.norm() << " m/s between the first two scans (lambda_min "
+      << static_cast<int>(m.lambda_min_position) << " m^-2); velocity set, map restarted";
+  events_.push_back(msg.str() + " at " + state_.t.to_iso_gpst());
+  r.status = FrameStatus::imu_only;
+  r.reason = msg.str();
+  return true;
 }
 
 }  // namespace livgo

@@ -10,6 +10,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #include "estimator/lidar/degeneracy.hpp"
 #include "estimator/lidar/point_to_plane.hpp"
 #include "estimator/lidar/preprocess.hpp"
+#include "estimator/lidar/start_motion.hpp"
 #include "estimator/lidar/undistortion.hpp"
 #include "estimator/lidar/voxel_map.hpp"
 
@@ -57,6 +59,7 @@ struct EstimatorOptions {
   lidar::PointToPlaneOptions lidar_update;
   lidar::VoxelMapOptions voxel_map;
   lidar::DegeneracyOptions degeneracy;
+  lidar::StartMotionOptions start_motion;
   EstimatorLimits limits;
   fusion::GnssFusionOptions gnss;
   VisualOptions visual;
@@ -74,6 +77,7 @@ struct EstimatorOptions {
     visit("lidar_update", lidar_update);
     visit("voxel_map", voxel_map);
     visit("degeneracy", degeneracy);
+    visit("start_motion", start_motion);
     visit("estimator", limits);
     visit("gnss", gnss);
     visit("visual", visual);
@@ -179,6 +183,17 @@ class Estimator {
 
   bool input_finished_ = false;  // finish() was called
   bool map_started_ = false;
+  // The first frame's points (IMU frame) and state, until the second frame has checked whether
+  // the start moved (lidar/start_motion.hpp).
+  struct FirstScan {
+    std::vector<Eigen::Vector3d> body;
+    esikf::State state;
+  };
+  std::optional<FirstScan> first_scan_;
+  bool start_checked_ = false;
+  // The second frame: whether the first two scans moved; when they did, the velocity is set
+  // from them and the map restarts (returns true: the frame lays no map).
+  bool check_start_motion(const std::vector<Eigen::Vector3d>& body, FrameResult& r);
   // NavState::map_offset is a state: after the georeference, when a walk rate is set.
   bool map_offset_estimated() const {
     return gnss_ && gnss_->georeferenced() && gnss_->estimates_map_offset();

@@ -10,6 +10,7 @@
 #include "estimator/lidar/point_to_plane.hpp"
 #include "estimator/lidar/preprocess.hpp"
 #include "estimator/lidar/registration.hpp"
+#include "estimator/lidar/start_motion.hpp"
 #include "estimator/lidar/undistortion.hpp"
 #include "tests/estimator/esikf_test_support.hpp"
 
@@ -333,6 +334,58 @@ TEST(Registration, RecoversKnownOffsetOnSyntheticRoom) {
   EXPECT_LT(so3::log(err.linear()).norm(), 1e-3);
   EXPECT_GT(r.matched, source.size() / 4);
   EXPECT_LT(r.rms_m, 0.02);
+}
+
+// A street at the odometry's 0.4 m spacing: facades along x both sides, the ground, a cross
+// wall at each end; the second scan seen from 1.2 m further along (a car at 12 m/s, 10 Hz).
+std::vector<Eigen::Vector3d> street_scan(bool ground_only) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 0.01);
+  std::vector<Eigen::Vector3d> points;
+  for (double a = -29.8; a < 30.0; a += 0.4) {
+    for (double b = -19.8; b < 20.0; b += 0.4) points.push_back(Eigen::Vector3d(a, b, -2.0 + n(rng)));
+    if (ground_only) continue;
+    for (double h = -1.8; h < 8.0; h += 0.4) {
+      points.push_back(Eigen::Vector3d(a, -8.0 + n(rng), h));
+      points.push_back(Eigen::Vector3d(a, 9.0 + n(rng), h));
+      if (a > -7.9 && a < 8.9) {
+        points.push_back(Eigen::Vector3d(30.0 + n(rng), a, h));
+        points.push_back(Eigen::Vector3d(-30.0 + n(rng), a, h));
+      }
+    }
+  }
+  return points;
+}
+
+TEST(StartMotion, TheFirstTwoScansGiveAMetreOfMotion) {
+  const std::vector<Eigen::Vector3d> first = street_scan(false);
+  const Eigen::Vector3d moved(1.2, 0.05, 0.0);
+  std::vector<Eigen::Vector3d> second;
+  for (const auto& p : first) second.push_back(p - moved);
+  // The IMU's guess of a static start: no translation.
+  const StartMotion m = register_start_scans(first, second, Eigen::Matrix3d::Identity(),
+                                             Eigen::Vector3d::Zero(), StartMotionOptions{},
+                                             VoxelMapOptions{}, PointToPlaneOptions{});
+  ASSERT_TRUE(m.measured) << m.reason;
+  EXPECT_LT((m.translation - moved).norm(), 0.05) << m.translation.transpose();
+  EXPECT_GT(m.lambda_min_position, StartMotionOptions{}.min_information);
+  // The odometry's own registration (0.5 m voxels, a 1 m prior) from the same guess does not
+  // reach it: this is why the start is checked with a coarse map first.
+  RegistrationOptions plain;
+  const RegistrationResult r = register_scan(second, first, Eigen::Isometry3d::Identity(), plain,
+                                             VoxelMapOptions{}, PointToPlaneOptions{});
+  EXPECT_GT((r.target_T_source.translation() - moved).norm(), 0.2);
+}
+
+TEST(StartMotion, GroundAloneMeasuresNothing) {
+  const std::vector<Eigen::Vector3d> first = street_scan(true);
+  std::vector<Eigen::Vector3d> second;
+  for (const auto& p : first) second.push_back(p - Eigen::Vector3d(1.2, 0.0, 0.0));
+  const StartMotion m = register_start_scans(first, second, Eigen::Matrix3d::Identity(),
+                                             Eigen::Vector3d::Zero(), StartMotionOptions{},
+                                             VoxelMapOptions{}, PointToPlaneOptions{});
+  EXPECT_FALSE(m.measured);
+  EXPECT_NE(m.reason.find("weakly"), std::string::npos) << m.reason;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 #include <fstream>
@@ -110,30 +111,43 @@ TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
   EXPECT_EQ(cloud.size(), summary.map_points);
 }
 
-// --skip: the run starts 8 s into the log (the walker already moving), the first 8 s of sensor
-// data are not read; --duration still counts from the log's start.
-TEST(MapPipeline, SkipStartsTheRunLater) {
+// --skip: the run starts 8 s into the log, the first 8 s of sensor data are not read;
+// --duration still counts from the log's start. The walker is moving then (1.4 m/s): the first
+// two scans give the velocity (lidar/start_motion.hpp); without that check the odometry started
+// at rest and lost 6 m (ATE 2.8 m).
+TEST(MapPipeline, SkipStartsTheRunLaterOnAMovingStart) {
   LIVGO_REQUIRE_LIO_LOG();
   const std::string log = test::lio_log_dir();
-  auto run = [&](const char* name, std::optional<double> skip) {
+  auto run = [&](const char* name, std::optional<double> skip, bool check_start) {
     pipeline::MapRequest request;
     request.bag_path = log + "/log.bag";
     request.output_dir = scratch(name).string();
-    request.max_duration_s = 12.0;
+    request.max_duration_s = 16.0;
     request.skip_s = skip;
     Progress progress;
     CancelToken cancel;
-    pipeline::run_map(request, options_for(log), progress, cancel);
-    return eval::read_tum((fs::path(request.output_dir) / "trajectory_local.tum").string());
+    auto options = options_for(log);
+    options.estimator.start_motion.enable = check_start;
+    const auto summary = pipeline::run_map(request, options, progress, cancel);
+    return std::make_pair(
+        eval::read_tum((fs::path(request.output_dir) / "trajectory_local.tum").string()), summary);
   };
-  const eval::Trajectory whole = run("skip_none", std::nullopt);
-  const eval::Trajectory late = run("skip_8", 8.0);
+  const auto [whole, whole_summary] = run("skip_none", std::nullopt, true);
+  const auto [late, late_summary] = run("skip_8", 8.0, true);
   ASSERT_FALSE(whole.poses.empty());
   ASSERT_FALSE(late.poses.empty());
   const double first = whole.poses.front().time.seconds();
   EXPECT_GE(late.poses.front().time.seconds() - first, 7.8);
   EXPECT_NEAR(late.poses.back().time.seconds(), whole.poses.back().time.seconds(), 0.2);
-  EXPECT_LT(late.poses.size(), whole.poses.size() / 2);
+  EXPECT_LT(late.poses.size(), whole.poses.size() * 3 / 4);
+  const bool moving_start = std::any_of(late_summary.events.begin(), late_summary.events.end(),
+                                        [](const std::string& e) { return e.find("moving start:") != std::string::npos; });
+  EXPECT_TRUE(moving_start);
+  const double ate = test::lio_ate_m(late, log);
+  std::cout << "campus from 8 s, LIO ATE " << ate << " m\n";
+  EXPECT_LT(ate, 0.3);
+  const auto unchecked = run("skip_8_unchecked", 8.0, false).first;
+  EXPECT_GT(test::lio_ate_m(unchecked, log), 1.0);
 }
 
 // The fusion end to end on the 20 s campus log: DTW and the alignment start the GNSS updates
