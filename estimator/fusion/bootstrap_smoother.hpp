@@ -17,14 +17,13 @@
 // dead-reckoned wobble passed through (open field: 0.6 m in 2 s).
 //
 // The odometry's variance says nothing of a scale error: the urban drive's launch (a small map,
-// 1300-7000 m^-2 along the street) read the speed 2.5 % low for 6 s, 0.9 m, while the filter's
+// 1300-11000 m^-2 along the street) read the speed 2.5 % low for 6 s, 0.9 m, while the filter's
 // variance barely grew. So the correction also grows by a scale error of the odometry's own
-// displacement, per axis (c_k = c_{k-1} + s_{k-1} * displacement_k); the scale error is zero
-// at the start and random-walks with the distance travelled on the frames whose LiDAR
-// information is weak (the launch's
-// 2000-11000 m^-2; the campus square's 7e4-2e5 holds its scale: a scale free there followed the
-// fixes' slow drift, 0.19 m at the start), and the fixes' trend over the distance driven
-// reads it.
+// displacement, per axis (c_k = c_{k-1} + s_{k-1} * displacement_k). The scale error is zero
+// at the start and random-walks with the distance travelled on frames whose LiDAR information
+// is weak; the fixes' trend over the distance driven reads it. Only there: the campus square
+// (7e4-2e5 m^-2) holds its scale, and a scale free there followed the fixes' slow drift (0.19 m
+// at the start).
 #include <Eigen/Core>
 #include <vector>
 

@@ -5,8 +5,8 @@
 // zero. At 10 m/s the next scan is then a metre from where the filter puts it, beyond the
 // point-to-plane gates, and the odometry stays near standing still (the simulated urban drive
 // started 30 s in: 0.2 m/s after 5 s, never georeferenced). So the second scan is registered to
-// the first with a coarse map first (2 m voxels: a search of metres), then the normal one; a
-// displacement the registration holds well says how fast the rig was going.
+// the first with a coarse map (2 m voxels: a search of metres), then with 1 m voxels from
+// there; a displacement the registration holds well says how fast the rig was going.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -33,7 +33,7 @@ struct StartMotionOptions {
 };
 
 struct StartMotion {
-  bool measured = false;  // the registration held (converged, information above the floor)
+  bool measured = false;  // the registration held (matches, information above the floor)
   std::string reason;     // why not, when not
   // The second scan's IMU pose in the first one's IMU frame.
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
