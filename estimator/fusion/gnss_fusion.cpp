@@ -105,6 +105,8 @@ void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("refine_alignment", refine_alignment,
           "re-solve E_T_G and the lever arm over the run as it goes on");
   s.field("refine_every_s", refine_every_s, "seconds between refinements");
+  s.field("refine_on_map_pose", refine_on_map_pose,
+          "refinement samples take the pose in the map's frame (p - map offset), not p");
   s.field("refine_time_offset", refine_time_offset, "re-estimate the time offset as well");
   s.field("time_window_s", time_window_s, "speed history the time-offset refinement uses, s");
   s.field("time_refine_ratio", time_refine_ratio,
@@ -484,7 +486,7 @@ bool GnssFusion::refine(const GnssEpoch& epoch, const esikf::State& prior) {
     const Eigen::Matrix3d& R = enu_->rotation_from_ecef();
     AlignmentSample a;
     a.G_R_I = prior.R;
-    a.G_p_I = prior.p;
+    a.G_p_I = options_.refine_on_map_pose ? Eigen::Vector3d(prior.p - prior.map_offset) : prior.p;
     a.E_p_r = enu_->from_ecef(f.position_ecef);
     a.covariance = R * f.position_covariance * R.transpose();
     pending_sample_ = a;  // kept if this epoch's update finds its GNSS clean (see update())

@@ -110,6 +110,19 @@ struct GnssFusionOptions {
   // ATE 0.11 -> 0.23 m: its NLOS-biased pseudoranges tilt the gravity), seed 1.
   bool observe_gravity_tilt = false;
   double refine_every_s = 10.0;
+  // The refinement's samples pair the GNSS-only filter's positions with the state's p, which
+  // the fusion's own pseudoranges hold: where the two solutions differ (urban: the fused one
+  // 0.2-0.4 m lower) every refinement moves E_p_G by part of it and the pseudoranges pull the
+  // state back through the map offset, a loop (the current pose's ENU height -0.2 m per
+  // refinement over the first 80 s) that the smoother spreads as a bend. true: the samples take
+  // p - map_offset (the pose the LiDAR holds), which ends the loop and leaves the fused
+  // solution's own offset in the map offset. Measured (seed 1, ENU / ATE m, false -> true):
+  // urban 0.311 / 0.112 -> 0.724 / 0.082 (the shape better than LIO's 0.112, the height 0.68 m
+  // low: the fused pseudorange solution's own), urban seed 2 0.274 / 0.074 -> 0.642 / 0.068,
+  // campus 0.325 / 0.034 -> 0.290 / 0.051, open 0.156 / 0.103 -> 0.289 / 0.143, UAV 0.324 /
+  // 0.195 -> 0.873 / 0.288. So off: the loop happens to hand the output the GNSS-only filter's
+  // better height. Why the fused pseudoranges sit lower is not found.
+  bool refine_on_map_pose = false;
   double refine_sample_s = 1.0;
   // The time offset too, over the last time_window_s (by the velocity vectors, else by the
   // speed DTW as at the start): the first calibration
