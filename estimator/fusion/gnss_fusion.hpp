@@ -118,11 +118,12 @@ struct GnssFusionOptions {
   // p - map_offset (the pose the LiDAR holds), which ends the loop and leaves the fused
   // solution's own offset in the map offset. Measured (seed 1, ENU / ATE m, false -> true):
   // urban 0.311 / 0.112 -> 0.724 / 0.082 (the shape better than LIO's 0.112, the height 0.68 m
-  // low: the refit's E_p_G moves 0.66 m down, i.e. the GNSS-only positions sit that low too),
-  // urban seed 2 0.274 / 0.074 -> 0.642 / 0.068, campus 0.325 / 0.034 -> 0.290 / 0.051, open
-  // 0.156 / 0.103 -> 0.289 / 0.143, UAV 0.324 / 0.195 -> 0.873 / 0.288. So off: with the loop
-  // the output's height came out better by accident of its dynamics. Where urban's 0.7 m GNSS
-  // height bias comes from is not found.
+  // low, the fused solution's own: `livgo gnss solve --levelled-ionosphere` on the same log
+  // is +0.15 m high on average, so the fusion's pseudoranges hold the state about 0.8 m below
+  // what the same codes give alone), urban seed 2 0.274 / 0.074 -> 0.642 / 0.068, campus 0.325
+  // / 0.034 -> 0.290 / 0.051, open 0.156 / 0.103 -> 0.289 / 0.143, UAV 0.324 / 0.195 -> 0.873
+  // / 0.288. So off: with the loop the GNSS-only filter's height reached the output. Why the
+  // fused pseudoranges sit lower is not found.
   bool refine_on_map_pose = false;
   double refine_sample_s = 1.0;
   // The time offset too, over the last time_window_s (by the velocity vectors, else by the
