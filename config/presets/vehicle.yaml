@@ -12,3 +12,14 @@
 # 0.129). Not for flights: the simulated UAV went 0.324 / 0.195 -> 0.330 / 0.292.
 smoother:
   enable: true
+
+# The fusion's Doppler rows off (the Doppler still times the GNSS against the odometry and
+# feeds the GNSS-only filter of the bootstrap and the alignment). On the simulated drive they
+# cost accuracy, in the shape and the absolute alike, ENU / ATE m with -> without: seed 1
+# 0.311 / 0.112 -> 0.280 / 0.081, seed 2 0.274 / 0.074 -> 0.255 / 0.069 (LIO alone 0.112 and
+# 0.239); a car's odometry holds its velocity on a street, so the rows add little, and what
+# they add wrong was not found. Not for the other platforms as they stand: the handheld campus
+# walk went 0.325 / 0.034 -> 0.338 / 0.092 (open 0.156 / 0.103 -> 0.142 / 0.100, UAV 0.324 /
+# 0.195 -> 0.320 / 0.176).
+gnss:
+  use_doppler: false
