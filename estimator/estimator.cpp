@@ -481,12 +481,14 @@ void Estimator::process_scan(const LidarScan& scan) {
   }
 
   t0 = Clock::now();
-  bool update_failed = false;  // the update's state was invalid: the frame lays no map
+  // The frame lays no map: its update's state was invalid, or the start moved (the map
+  // restarts with the next frame, undistorted at the new speed).
+  bool lays_no_map = false;
   if (!map_started_) {
     r.status = FrameStatus::first_frame;
     if (options_.start_motion.enable && !start_checked_) first_scan_ = FirstScan{body, state_};
   } else if (first_scan_ && check_start_motion(body, r)) {
-    update_failed = true;  // the map restarts with the next frame, undistorted at the new speed
+    lays_no_map = true;
   } else {
     const Snapshot prior = snapshot();
     lidar::PointToPlaneOptions update_options = options_.lidar_update;
@@ -502,7 +504,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.iterations = u.iterations;
     if (!esikf::is_valid(state_) || !covariance_.allFinite()) {
       restore(prior);
-      update_failed = true;
+      lays_no_map = true;
       r.status = FrameStatus::imu_only;
       r.reason = "LiDAR update produced an invalid state; kept the prediction";
     } else if (!u.applied || static_cast<int>(model.matched()) < options_.limits.min_matches) {
@@ -518,7 +520,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     if (map_offset_estimated()) {
       set_map_offset_walk();
       // The map this frame lays (below) is placed at the pose along its weak directions.
-      if (!update_failed) {
+      if (!lays_no_map) {
         tie_map_to_weak_directions(r.status == FrameStatus::ok ? u.information
                                                                : esikf::Covariance::Zero());
       }
@@ -530,7 +532,7 @@ void Estimator::process_scan(const LidarScan& scan) {
   t0 = Clock::now();
   // imu_only frames extend the map too (as FAST-LIVO2 does): without it a map that lost
   // contact, or the first seconds of one, would never grow planes to match against.
-  if (r.status != FrameStatus::skipped && !update_failed) {
+  if (r.status != FrameStatus::skipped && !lays_no_map) {
     std::vector<lidar::MapPoint> world;
     world.reserve(body.size());
     const Eigen::Matrix3d rot_cov = covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot);

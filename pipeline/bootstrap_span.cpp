@@ -9,8 +9,7 @@ namespace livgo::pipeline {
 
 SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
                                          const eval::Trajectory& trajectory,
-                                         const std::vector<Eigen::Matrix3d>& position_covariances,
-                                         const std::vector<double>& lidar_information,
+                                         const std::vector<PoseConfidence>& confidence,
                                          const Eigen::Vector3d& join_shift_G,
                                          const fusion::SpanSmootherOptions& options) {
   const auto& a = g.alignment;
@@ -19,10 +18,10 @@ SpanCorrection bootstrap_span_correction(const fusion::Georeference& g,
   for (size_t k = 0; k < trajectory.poses.size(); ++k) {
     if (g.conditioned_at < trajectory.poses[k].time) break;
     const Eigen::Vector3d variance =
-        (a.E_R_G * position_covariances[k] * a.E_R_G.transpose()).diagonal();
+        (a.E_R_G * confidence[k].position_covariance_G * a.E_R_G.transpose()).diagonal();
     fusion::SpanNode n;
     n.t_s = trajectory.poses[k].time.seconds();
-    n.lidar_information = k < lidar_information.size() ? lidar_information[k] : 0.0;
+    n.lidar_information = confidence[k].lidar_information;
     if (k > 0) {
       n.drift_variance = variance - previous;
       n.displacement = a.E_R_G * (trajectory.poses[k].position - trajectory.poses[k - 1].position);

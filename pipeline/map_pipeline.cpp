@@ -300,8 +300,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   MapAccumulator map(options.output.voxel_m, static_cast<size_t>(std::max(0LL, options.output.max_points)));
   FrameTable frames(folder.file("frames.csv"));
   eval::Trajectory trajectory;
-  std::vector<Eigen::Matrix3d> position_covariances;  // per trajectory pose, G
-  std::vector<double> lidar_information;              // per trajectory pose, m^-2
+  std::vector<PoseConfidence> confidence;  // per trajectory pose
   std::vector<double> frame_ms;
   size_t degenerate = 0, measured = 0;
   std::optional<Time> first_t, last_t;
@@ -339,9 +338,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
         summary.path_length_m += (pose.position - trajectory.poses.back().position).norm();
       }
       trajectory.poses.push_back(pose);
-      position_covariances.push_back(
-          r.covariance.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
-      lidar_information.push_back(r.degeneracy.smoothed_position);
+      confidence.push_back({r.covariance.block<3, 3>(esikf::idx::pos, esikf::idx::pos),
+                            r.degeneracy.smoothed_position});
     }
     fusion::GnssEpochReport g;
     while (estimator.pop_gnss_report(g)) {
@@ -429,6 +427,11 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   }
   // Nothing to map: say which input is missing instead of writing empty files.
   const auto& topics = options.estimator.rig.topics;
+  const double log_s = first_t && last_t ? diff_seconds(*last_t, *first_t) : 0.0;
+  if (request.skip_s && *request.skip_s >= log_s) {
+    throw InputError(request.bag_path, fmt::format("--skip {:.1f} s is past the log's end ({:.1f} s of log)",
+                                                   *request.skip_s, log_s));
+  }
   if (scan_count == 0) {
     throw InputError(request.bag_path, "no LiDAR scan on topic '" + topics.lidar +
                                            "' (rig.topics.lidar; `livgo inspect` lists topics)");
@@ -471,8 +474,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     const fusion::Georeference& g = *fusion->georeference();
     SpanCorrection bootstrap_span;
     if (options.output.smooth_bootstrap) {
-      bootstrap_span = bootstrap_span_correction(g, trajectory, position_covariances, lidar_information,
-                                                 smoothing.first_change_G, options.output.bootstrap_span);
+      bootstrap_span = bootstrap_span_correction(g, trajectory, confidence, smoothing.first_change_G,
+                                                 options.output.bootstrap_span);
     }
     eval::Trajectory enu;
     enu.enu_origin = g.enu_origin;
@@ -535,7 +538,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   }
 
   summary.map_points = map.points().size();
-  summary.log_seconds = first_t && last_t ? diff_seconds(*last_t, *first_t) : 0.0;
+  summary.log_seconds = log_s;
   summary.frame_timing = summarize(frame_ms);
   summary.degenerate_fraction = measured ? static_cast<double>(degenerate) / measured : 0.0;
 

@@ -8,18 +8,18 @@
 # pass gives every pose the whole run's GNSS. Simulated urban drive (300 s), ENU / ATE m:
 # seed 1 0.361 / 0.219 -> 0.328 / 0.141, seed 2 0.555 / 0.374 -> 0.310 / 0.169 (LIO alone:
 # 0.112, 0.239); with the bootstrap span's scale error since (README "GNSS fusion", step 4)
-# 0.311 / 0.112 and 0.274 / 0.074. With the old 30 s correlation it had measured worse (0.64 / 0.108 -> 0.675 /
-# 0.129). Not for flights: the simulated UAV went 0.324 / 0.195 -> 0.330 / 0.292.
+# 0.311 / 0.112 and 0.274 / 0.074. With the old 30 s correlation it had measured worse (0.64 /
+# 0.108 -> 0.675 / 0.129). Not for flights: the simulated UAV went 0.324 / 0.195 -> 0.330 /
+# 0.292.
 smoother:
   enable: true
 
 # The fusion's Doppler rows off (the Doppler still times the GNSS against the odometry and
-# feeds the GNSS-only filter of the bootstrap and the alignment). On the simulated drive they
-# cost accuracy, in the shape and the absolute alike, ENU / ATE m with -> without: seed 1
-# 0.311 / 0.112 -> 0.280 / 0.081, seed 2 0.274 / 0.074 -> 0.255 / 0.069 (LIO alone 0.112 and
-# 0.239); a car's odometry holds its velocity on a street, so the rows add little, and what
-# they add wrong was not found. Not for the other platforms as they stand: the handheld campus
-# walk went 0.325 / 0.034 -> 0.338 / 0.092 (open 0.156 / 0.103 -> 0.142 / 0.100, UAV 0.324 /
-# 0.195 -> 0.320 / 0.176).
+# feeds the bootstrap's GNSS-only filter, hence the alignment). On the simulated drive they cost
+# accuracy, in the shape and the absolute alike, ENU / ATE m with -> without: seed 1 0.311 /
+# 0.112 -> 0.280 / 0.081, seed 2 0.274 / 0.074 -> 0.255 / 0.069 (LIO alone 0.112 and 0.239).
+# Why was not found: a measured setting, not an understood one. Not for the other platforms as
+# they stand: the handheld campus walk went 0.325 / 0.034 -> 0.338 / 0.092 (open 0.156 / 0.103
+# -> 0.142 / 0.100, UAV 0.324 / 0.195 -> 0.320 / 0.176).
 gnss:
   use_doppler: false

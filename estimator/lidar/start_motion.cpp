@@ -49,7 +49,6 @@ StartMotion register_start_scans(const std::vector<Eigen::Vector3d>& first,
     any = true;
     sigma = 0.5 * voxel;
   }
-  out.rotation = estimate.linear();
   out.translation = estimate.translation();
   if (!any) {
     out.reason = "the first two scans hold the position weakly (lambda_min " +

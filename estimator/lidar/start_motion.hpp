@@ -35,8 +35,8 @@ struct StartMotionOptions {
 struct StartMotion {
   bool measured = false;  // the registration held (matches, information above the floor)
   std::string reason;     // why not, when not
-  // The second scan's IMU pose in the first one's IMU frame.
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  // The second scan's IMU position in the first one's IMU frame (the rotation between them
+  // is the IMU's, which the registration only refines).
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   double lambda_min_position = 0.0;
 };

@@ -150,6 +150,25 @@ TEST(MapPipeline, SkipStartsTheRunLaterOnAMovingStart) {
   EXPECT_GT(test::lio_ate_m(unchecked, log), 1.0);
 }
 
+TEST(MapPipeline, SkipPastTheEndIsNamed) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  const fs::path out = scratch("skip_past_end");
+  pipeline::MapRequest request;
+  request.bag_path = log + "/log.bag";
+  request.output_dir = out.string();
+  request.skip_s = 100.0;  // the log is 20 s
+  Progress progress;
+  CancelToken cancel;
+  try {
+    pipeline::run_map(request, options_for(log), progress, cancel);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("past the log's end"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // The fusion end to end on the 20 s campus log: DTW and the alignment start the GNSS updates
 // once the walker has covered enough ground, and the outputs are georeferenced.
 TEST(MapPipeline, GnssFusionGeoreferencesTheRun) {
