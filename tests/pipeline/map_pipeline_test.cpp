@@ -33,13 +33,16 @@ pipeline::MapOptions options_for(const std::string& log_dir) {
   return pipeline::load_map_options(log_dir + "/livgo.yaml");
 }
 
-// `livgo map` on the 20 s campus log into `out` (optionally its first `duration_s`).
+// `livgo map` on the 20 s campus log into `out` (optionally its first `duration_s`, from
+// `skip_s` in).
 pipeline::MapSummary map_campus_log(const pipeline::MapOptions& options, const fs::path& out,
-                                    std::optional<double> duration_s = std::nullopt) {
+                                    std::optional<double> duration_s = std::nullopt,
+                                    std::optional<double> skip_s = std::nullopt) {
   pipeline::MapRequest request;
   request.bag_path = test::lio_log_dir() + "/log.bag";
   request.output_dir = out.string();
   request.max_duration_s = duration_s;
+  request.skip_s = skip_s;
   Progress progress;
   CancelToken cancel;
   return pipeline::run_map(request, options, progress, cancel);
@@ -119,18 +122,11 @@ TEST(MapPipeline, SkipStartsTheRunLaterOnAMovingStart) {
   LIVGO_REQUIRE_LIO_LOG();
   const std::string log = test::lio_log_dir();
   auto run = [&](const char* name, std::optional<double> skip, bool check_start) {
-    pipeline::MapRequest request;
-    request.bag_path = log + "/log.bag";
-    request.output_dir = scratch(name).string();
-    request.max_duration_s = 16.0;
-    request.skip_s = skip;
-    Progress progress;
-    CancelToken cancel;
     auto options = options_for(log);
     options.estimator.start_motion.enable = check_start;
-    const auto summary = pipeline::run_map(request, options, progress, cancel);
-    return std::make_pair(
-        eval::read_tum((fs::path(request.output_dir) / "trajectory_local.tum").string()), summary);
+    const fs::path out = scratch(name);
+    const auto summary = map_campus_log(options, out, 16.0, skip);
+    return std::make_pair(eval::read_tum((out / "trajectory_local.tum").string()), summary);
   };
   const auto [whole, whole_summary] = run("skip_none", std::nullopt, true);
   const auto [late, late_summary] = run("skip_8", 8.0, true);
@@ -154,14 +150,8 @@ TEST(MapPipeline, SkipPastTheEndIsNamed) {
   LIVGO_REQUIRE_LIO_LOG();
   const std::string log = test::lio_log_dir();
   const fs::path out = scratch("skip_past_end");
-  pipeline::MapRequest request;
-  request.bag_path = log + "/log.bag";
-  request.output_dir = out.string();
-  request.skip_s = 100.0;  // the log is 20 s
-  Progress progress;
-  CancelToken cancel;
   try {
-    pipeline::run_map(request, options_for(log), progress, cancel);
+    map_campus_log(options_for(log), out, std::nullopt, 100.0);  // the log is 20 s
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("past the log's end"), std::string::npos) << e.what();
