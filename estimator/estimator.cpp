@@ -405,6 +405,8 @@ void Estimator::propagate_to(Time t, std::vector<lidar::MotionSample>* motion) {
     esikf::propagate(state_, covariance_, last_imu_, next, noise_, tdcp_anchor(),
                      smoother_.transition());
     imu_velocity_gain_ += state_.v - v_before;
+    gyro_two_before_ = gyro_before_;
+    gyro_before_ = last_imu_.gyro;
     last_imu_ = next;
   };
   while (!imu_buffer_.empty() && imu_buffer_.front().t <= t) {
@@ -567,8 +569,11 @@ void Estimator::process_scan(const LidarScan& scan) {
   r.state = state_;
   r.covariance = covariance_;
   if (gnss_) {
+    // last_imu_ is the IMU sample at the scan end, or interpolated there from the one before
+    // it and the next: two samples back its noise is independent.
     gnss_->add_livo(fusion::LivoSample{state_.t, state_.R, state_.p, state_.v,
-                                       last_imu_.gyro - state_.gyro_bias, imu_velocity_gain_});
+                                       last_imu_.gyro - state_.gyro_bias, imu_velocity_gain_,
+                                       gyro_two_before_ - state_.gyro_bias});
   }
   results_.push_back(std::move(r));
 }

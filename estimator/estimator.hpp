@@ -209,6 +209,9 @@ class Estimator {
   // Sum of the velocity changes the IMU propagation applied (no update moves it): the GNSS
   // time refinement's motion without GNSS in it (fusion::LivoSample::imu_velocity_gain).
   Eigen::Vector3d imu_velocity_gain_ = Eigen::Vector3d::Zero();
+  // The gyro of the two IMU samples before last_imu_, newest first: a rate whose noise is
+  // independent of last_imu_'s (fusion::LivoSample::omega_instrument).
+  Eigen::Vector3d gyro_before_ = Eigen::Vector3d::Zero(), gyro_two_before_ = Eigen::Vector3d::Zero();
   Time newest_imu_t_;
   bool have_imu_ = false;
   Time last_scan_end_;

@@ -199,7 +199,8 @@ void GnssFusion::add_livo(const LivoSample& sample) {
     const Eigen::Vector3d& lever = georeference_->alignment.lever_arm;
     livo_velocities_.push_back({sample.t, antenna_velocity(sample, lever),
                                 sample.imu_velocity_gain + lever_arm_velocity(sample, lever),
-                                sample.imu_velocity_gain, sample.R * hat(sample.omega)});
+                                sample.imu_velocity_gain, sample.R * hat(sample.omega),
+                                sample.R * hat(sample.omega_instrument)});
     while (diff_seconds(sample.t, livo_velocities_.front().t) > options_.time_window_s + 2.0) {
       livo_velocities_.pop_front();
     }
@@ -445,7 +446,8 @@ void GnssFusion::calibrate_lever_arm() {
   std::vector<LeverArmLivoSample> livo;
   livo.reserve(livo_velocities_.size());
   for (const auto& s : livo_velocities_) {
-    livo.push_back({diff_seconds(s.t, t0), E_R_G * s.imu_gain, E_R_G * s.rate_matrix});
+    livo.push_back({diff_seconds(s.t, t0), E_R_G * s.imu_gain, E_R_G * s.rate_matrix,
+                    E_R_G * s.instrument_matrix});
   }
   std::vector<VelocitySample> gnss;  // at their LIVO times
   gnss.reserve(gnss_velocities_.size());

@@ -242,6 +242,12 @@ struct LivoSample {
   // (G frame; no update moves it): up to a slowly varying error, the motion without any GNSS
   // row in it, which times the GNSS after the georeference (see recalibrate_time_offset).
   Eigen::Vector3d imu_velocity_gain = Eigen::Vector3d::Zero();
+  // The body rate a few milliseconds earlier, from other gyro samples than `omega` (bias
+  // removed): the same rate with independent noise. The lever arm fit takes it as the
+  // instrument of an instrumental-variable fit: least squares on `omega` alone, a regressor
+  // partly the gyro's noise (a car's roll and pitch rates are noise alone, 3 mrad/s per sample
+  // on the urban drive's IMU), draws that axis of the arm toward zero (0.5 -> 0.27 m).
+  Eigen::Vector3d omega_instrument = Eigen::Vector3d::Zero();
 };
 
 class GnssFusion {
@@ -386,6 +392,7 @@ class GnssFusion {
     Eigen::Vector3d imu_only = Eigen::Vector3d::Zero();  // LIVO: from imu_velocity_gain, in G
     Eigen::Vector3d imu_gain = Eigen::Vector3d::Zero();  // LIVO: imu_velocity_gain itself
     Eigen::Matrix3d rate_matrix = Eigen::Matrix3d::Zero();  // LIVO: G_R_I hat(omega)
+    Eigen::Matrix3d instrument_matrix = Eigen::Matrix3d::Zero();  // G_R_I hat(omega_instrument)
   };
   std::deque<TimedVelocity> livo_velocities_, gnss_velocities_;  // after the georeference
   void recalibrate_time_offset(Time now);

@@ -1,6 +1,7 @@
 #include "estimator/fusion/lever_arm_calibration.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -20,33 +21,55 @@ void LeverArmCalibrationOptions::bind(ConfigSection& s) {
           "prior of the residual time offset fitted alongside, s");
 }
 
+namespace {
+// One GNSS velocity against the LIVO series interpolated to its time: b = A (lever, tau), and
+// the instrument Z of A.
+struct FitRow {
+  double t_s = 0.0;
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 3, 4> A = Eigen::Matrix<double, 3, 4>::Zero();
+  Eigen::Matrix<double, 3, 4> Z = Eigen::Matrix<double, 3, 4>::Zero();
+};
+}  // namespace
+
 int LeverArmCalibration::add(const std::vector<LeverArmLivoSample>& livo,
                              const std::vector<VelocitySample>& gnss, double from_s, double to_s) {
   if (livo.size() < 2 || gnss.empty() || !increasing(livo) || !increasing(gnss)) return 0;
-  const double w = options_.high_pass_half_window_s;
-  // Velocity and rate matrix alike: the model is linear.
-  const std::vector<LeverArmLivoSample> l = subtract_moving_mean(
-      livo, w, &LeverArmLivoSample::imu_velocity_enu, &LeverArmLivoSample::rate_matrix_enu);
-  const std::vector<VelocitySample> g = high_pass(gnss, w);
-  if (l.size() < 2) return 0;
-  int added = 0;
-  size_t k = 0;  // l[k].t_s <= t < l[k + 1].t_s
-  for (const VelocitySample& s : g) {
-    if (!(s.t_s > from_s && s.t_s <= to_s)) continue;
-    if (s.t_s < l.front().t_s || s.t_s > l.back().t_s) continue;
-    while (k + 2 < l.size() && l[k + 1].t_s <= s.t_s) ++k;
-    const double span = l[k + 1].t_s - l[k].t_s;
-    const double a = span > 0.0 ? (s.t_s - l[k].t_s) / span : 0.0;
-    const Eigen::Vector3d v = (1.0 - a) * l[k].imu_velocity_enu + a * l[k + 1].imu_velocity_enu;
-    Eigen::Matrix<double, 3, 4> A;
-    A.leftCols<3>() = (1.0 - a) * l[k].rate_matrix_enu + a * l[k + 1].rate_matrix_enu;
+  std::vector<FitRow> rows;
+  rows.reserve(gnss.size());
+  size_t k = 0;  // livo[k].t_s <= t < livo[k + 1].t_s
+  for (const VelocitySample& s : gnss) {
+    if (s.t_s < livo.front().t_s || s.t_s > livo.back().t_s) continue;
+    while (k + 2 < livo.size() && livo[k + 1].t_s <= s.t_s) ++k;
+    const LeverArmLivoSample& l0 = livo[k];
+    const LeverArmLivoSample& l1 = livo[k + 1];
+    const double span = l1.t_s - l0.t_s;
+    const double a = span > 0.0 ? (s.t_s - l0.t_s) / span : 0.0;
+    FitRow row;
+    row.t_s = s.t_s;
+    row.b = s.velocity_mps - ((1.0 - a) * l0.imu_velocity_enu + a * l1.imu_velocity_enu);
+    row.A.leftCols<3>() = (1.0 - a) * l0.rate_matrix_enu + a * l1.rate_matrix_enu;
     // The acceleration: what a residual time offset tau adds (v(t + tau) - v(t)).
-    A.col(3) = span > 0.0 ? Eigen::Vector3d((l[k + 1].imu_velocity_enu - l[k].imu_velocity_enu) / span)
-                          : Eigen::Vector3d::Zero();
-    const Eigen::Vector3d b = s.velocity_mps - v;  // = A * (lever, tau) + noise
-    AtA_ += A.transpose() * A;
-    Atb_ += A.transpose() * b;
-    btb_ += b.squaredNorm();
+    if (span > 0.0) row.A.col(3) = (l1.imu_velocity_enu - l0.imu_velocity_enu) / span;
+    row.Z = row.A;
+    row.Z.leftCols<3>() = (1.0 - a) * l0.instrument_matrix_enu + a * l1.instrument_matrix_enu;
+    rows.push_back(row);
+  }
+  // High-passed over the GNSS samples, the model being linear: the drift of the IMU's
+  // integrated velocity goes, and the gaps of the GNSS series (epochs without a solution) move
+  // the window's centre for both sides alike (filtered apart, an accelerating car's GNSS
+  // series lost 0.5 m/s against the LIVO's across a one-sided gap of a second).
+  rows = subtract_moving_mean(rows, options_.high_pass_half_window_s, &FitRow::b, &FitRow::A,
+                              &FitRow::Z);
+  int added = 0;
+  for (const FitRow& row : rows) {
+    if (!(row.t_s > from_s && row.t_s <= to_s)) continue;
+    AtA_ += row.A.transpose() * row.A;
+    Atb_ += row.A.transpose() * row.b;
+    ZtA_ += row.Z.transpose() * row.A;
+    ZtZ_ += row.Z.transpose() * row.Z;
+    Ztb_ += row.Z.transpose() * row.b;
+    btb_ += row.b.squaredNorm();
     ++samples_;
     ++added;
   }
@@ -61,10 +84,11 @@ LeverArmEstimate LeverArmCalibration::estimate(const Eigen::Vector3d& guess) con
     e.reason = "fewer than 10 GNSS velocities with a full high-pass window";
     return e;
   }
-  // Residual variance per component from a fit without the prior (what the data say), then
-  // the prior's information in the same units. A direction no turn observed has no
-  // information: a whisker of regularisation keeps the free fit defined there without moving
-  // the observed directions.
+  // Residual variance per component from a least-squares fit without the prior (what the
+  // data say; where the instrument is weak its own solution is noise over noise), then the
+  // prior's information in the same units. A direction no turn observed has no information:
+  // a whisker of regularisation keeps the free fit defined there without moving the observed
+  // directions.
   const Matrix4 regularised = AtA_ + 1e-9 * (AtA_.trace() + 1.0) * Matrix4::Identity();
   const Vector4 free = regularised.ldlt().solve(Atb_);
   const double free_ss = btb_ - 2.0 * free.dot(Atb_) + free.dot(AtA_ * free);
@@ -74,15 +98,19 @@ LeverArmEstimate LeverArmCalibration::estimate(const Eigen::Vector3d& guess) con
   prior_info << Eigen::Vector3d::Constant(1.0 / (options_.prior_sigma_m * options_.prior_sigma_m)),
       1.0 / (options_.time_offset_sigma_s * options_.time_offset_sigma_s);
   prior_mean << guess, 0.0;
-  const Matrix4 information = AtA_ / variance + Matrix4(prior_info.asDiagonal());
-  const Vector4 rhs = Atb_ / variance + prior_info.cwiseProduct(prior_mean);
-  const Eigen::LDLT<Matrix4> solver(information);
-  if (solver.info() != Eigen::Success) {
+  // The prior as rows that are their own instrument: x = H^-1 (Z'b / var + P x0) with
+  // H = Z'A / var + P, and its covariance H^-1 (Z'Z / var + P) H^-T.
+  const Matrix4 P = prior_info.asDiagonal();
+  const Matrix4 H = ZtA_ / variance + P;
+  const Vector4 rhs = Ztb_ / variance + prior_info.cwiseProduct(prior_mean);
+  const Eigen::FullPivLU<Matrix4> solver(H);
+  if (!solver.isInvertible()) {
     e.reason = "normal equations not solvable";
     return e;
   }
   const Vector4 x = solver.solve(rhs);
-  const Matrix4 covariance = solver.solve(Matrix4::Identity());
+  const Matrix4 H_inverse = solver.inverse();
+  const Matrix4 covariance = H_inverse * (ZtZ_ / variance + P) * H_inverse.transpose();
   e.lever_arm = x.head<3>();
   e.covariance = covariance.topLeftCorner<3, 3>();
   e.time_offset_residual_s = x[3];

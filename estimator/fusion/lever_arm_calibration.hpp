@@ -8,10 +8,11 @@
 // hardly see it (SPP-grade metres; the alignment's estimate came out 0.3-0.5 m off, see
 // AlignmentOptions::estimate_lever_arm). The LIVO side is the velocity change the IMU alone
 // integrated (LivoSample::imu_velocity_gain: no GNSS row in it, which the fused velocity has,
-// fitted with the lever arm in use), so both series are high-passed (minus their moving average
-// over +- a few seconds) to drop what that integration drifts by; the fit is linear in the
-// lever arm. Directions the motion does not turn about (a car's vertical arm: it hardly rolls
-// or pitches) stay at the prior, and the covariance says so.
+// fitted with the lever arm in use), so the GNSS-minus-LIVO difference and the regressors are
+// high-passed (minus their moving average over +- a few seconds, over the GNSS samples) to
+// drop what that integration drifts by; the fit is linear in the lever arm. Directions the
+// motion does not turn about (a car's vertical arm: it hardly rolls or pitches) stay at the
+// prior, and the covariance says so.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -49,6 +50,8 @@ struct LeverArmLivoSample {
   Eigen::Vector3d imu_velocity_enu = Eigen::Vector3d::Zero();  // E_R_G imu_velocity_gain
   // E_R_G G_R_I hat(omega): the antenna's velocity over the IMU's per metre of lever arm.
   Eigen::Matrix3d rate_matrix_enu = Eigen::Matrix3d::Zero();
+  // The same from other gyro samples (LivoSample::omega_instrument): the fit's instrument.
+  Eigen::Matrix3d instrument_matrix_enu = Eigen::Matrix3d::Zero();
 };
 
 struct LeverArmEstimate {
@@ -65,15 +68,19 @@ struct LeverArmEstimate {
 };
 
 // Normal equations of the fit, accumulated over the run: the lever arm is constant, so every
-// stretch of turning adds to what is known of it.
+// stretch of turning adds to what is known of it. An instrumental-variable fit: the rows' rate
+// matrix carries the gyro's noise, which least squares would read as a rate that made no
+// velocity (a slope drawn toward zero, wholly so on an axis the motion does not turn about);
+// the instrument, the rate from other gyro samples, has independent noise, so Z'A holds the
+// motion's rates only.
 class LeverArmCalibration {
  public:
   explicit LeverArmCalibration(LeverArmCalibrationOptions options) : options_(options) {}
 
   // Adds the GNSS velocities (`gnss`, ENU, each at its LIVO time: the time offset removed)
-  // whose time is in (from_s, to_s]. Both series are high-passed over their whole span first,
-  // so pass enough context around the interval; velocities without a full window on either
-  // side are skipped. Each series in increasing time. Returns how many were added.
+  // whose time is in (from_s, to_s]. The fit's rows (at the GNSS velocities inside the LIVO
+  // span) are high-passed over their whole span first, so pass enough context around the
+  // interval; rows without a full window on either side are skipped. Each series in increasing time. Returns how many were added.
   int add(const std::vector<LeverArmLivoSample>& livo, const std::vector<VelocitySample>& gnss,
           double from_s, double to_s);
 
@@ -84,8 +91,12 @@ class LeverArmCalibration {
   using Matrix4 = Eigen::Matrix4d;
   using Vector4 = Eigen::Vector4d;
   LeverArmCalibrationOptions options_;
-  Matrix4 AtA_ = Matrix4::Zero();  // unknowns: lever arm (3), residual time offset
+  // Unknowns: lever arm (3), residual time offset. A: the regressors, Z: the instrument.
+  Matrix4 AtA_ = Matrix4::Zero();
   Vector4 Atb_ = Vector4::Zero();
+  Matrix4 ZtA_ = Matrix4::Zero();
+  Matrix4 ZtZ_ = Matrix4::Zero();
+  Vector4 Ztb_ = Vector4::Zero();
   double btb_ = 0.0;
   int samples_ = 0;
 };

@@ -266,26 +266,31 @@ Eigen::Vector3d velocity_at(const std::vector<VelocitySample>& s, double t) {
 }
 
 // Mean squared velocity difference (all three components) over the GNSS samples inside the
-// LIVO span.
+// LIVO span. With half_window_s > 0 the difference is high-passed first, over those same
+// samples: the GNSS series has gaps (epochs without a solution) and the LIVO series has none,
+// so high-passing each on its own would take their moving means over different instants, and
+// in a speed change that is a velocity error of the acceleration times the shift of the
+// window's centre (0.5 m/s across a one-sided gap of 1 s at 0.5 m/s^2 on the urban drive).
 Misfit velocity_misfit(const std::vector<VelocitySample>& livo,
-                       const std::vector<VelocitySample>& gnss, double offset) {
-  double sum = 0.0;
-  int n = 0;
+                       const std::vector<VelocitySample>& gnss, double offset,
+                       double half_window_s) {
+  std::vector<VelocitySample> difference;
+  difference.reserve(gnss.size());
   for (const VelocitySample& g : gnss) {
     const double t = g.t_s - offset;
     if (t < livo.front().t_s || t > livo.back().t_s) continue;
-    sum += (g.velocity_mps - velocity_at(livo, t)).squaredNorm();
-    ++n;
+    difference.push_back({g.t_s, g.velocity_mps - velocity_at(livo, t)});
   }
+  if (half_window_s > 0.0) difference = high_pass(difference, half_window_s);
+  double sum = 0.0;
+  for (const VelocitySample& d : difference) sum += d.velocity_mps.squaredNorm();
+  const int n = static_cast<int>(difference.size());
   return n > 0 ? Misfit{sum / n, n} : Misfit{};
 }
 
-}  // namespace
-
-TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySample>& livo,
-                                                  const std::vector<VelocitySample>& gnss,
-                                                  double initial_s,
-                                                  const TimeCalibrationOptions& o) {
+TimeOffsetEstimate refine_by_velocity(const std::vector<VelocitySample>& livo,
+                                      const std::vector<VelocitySample>& gnss, double initial_s,
+                                      const TimeCalibrationOptions& o, double half_window_s) {
   TimeOffsetEstimate e;
   e.method = TimeOffsetEstimate::Method::velocity;
   e.dtw_offset_s = initial_s;
@@ -297,10 +302,10 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
     e.reason = "need >= 2 LIVO and >= 3 GNSS velocities, each in increasing time";
     return e;
   }
-  auto mse = [&](double x) { return velocity_misfit(livo, gnss, x).mse; };
+  auto mse = [&](double x) { return velocity_misfit(livo, gnss, x, half_window_s).mse; };
   const double a = initial_s - o.velocity_window_s, b = initial_s + o.velocity_window_s;
   e.offset_s = minimize_on(a, b, o.grid_s, mse);
-  const Misfit m = velocity_misfit(livo, gnss, e.offset_s);
+  const Misfit m = velocity_misfit(livo, gnss, e.offset_s, half_window_s);
   e.samples = m.samples;
   if (m.samples < 3) {
     e.reason = "fewer than 3 GNSS velocities inside the LIVO span";
@@ -325,6 +330,15 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
   return e;
 }
 
+}  // namespace
+
+TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySample>& livo,
+                                                  const std::vector<VelocitySample>& gnss,
+                                                  double initial_s,
+                                                  const TimeCalibrationOptions& o) {
+  return refine_by_velocity(livo, gnss, initial_s, o, 0.0);
+}
+
 std::vector<VelocitySample> high_pass(const std::vector<VelocitySample>& s, double half_window_s) {
   return subtract_moving_mean(s, half_window_s, &VelocitySample::velocity_mps);
 }
@@ -333,8 +347,8 @@ TimeOffsetEstimate refine_time_offset(const std::vector<VelocitySample>& livo,
                                       const std::vector<VelocitySample>& gnss, double initial_s,
                                       const TimeCalibrationOptions& o) {
   if (!o.fits_imu_velocity()) return refine_time_offset_by_velocity(livo, gnss, initial_s, o);
-  const double w = o.imu_high_pass_half_window_s;
-  TimeOffsetEstimate e = refine_time_offset_by_velocity(high_pass(livo, w), high_pass(gnss, w), initial_s, o);
+  TimeOffsetEstimate e =
+      refine_by_velocity(livo, gnss, initial_s, o, o.imu_high_pass_half_window_s);
   e.method = TimeOffsetEstimate::Method::imu_velocity_change;
   return e;
 }

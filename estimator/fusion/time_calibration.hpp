@@ -37,9 +37,9 @@ struct TimeCalibrationOptions {
   // The velocity fit's LIVO side: the odometry's velocity lags the motion while the LIO starts,
   // and after the georeference it is partly the Doppler rows' own (read at the offset in use,
   // so a fit against it is pulled toward that offset). With this > 0 the fit takes the IMU's
-  // own velocity changes instead, both series high-passed: minus their moving average over
-  // +- this many seconds (what the integrated accelerometer bias and attitude errors add varies
-  // slowly). 0: the odometry's (fused) velocity.
+  // own velocity changes instead, the GNSS-minus-LIVO difference high-passed: minus its moving
+  // average over +- this many seconds (what the integrated accelerometer bias and attitude
+  // errors add varies slowly). 0: the odometry's (fused) velocity.
   double imu_high_pass_half_window_s = 2.0;
   // At the bootstrap: how long after the first speed DTW the georeference waits for the
   // velocity fit (turns, speed changes) before it starts on the speed DTW's offset alone. A
@@ -90,17 +90,19 @@ TimeOffsetEstimate refine_time_offset_by_velocity(const std::vector<VelocitySamp
                                                   const TimeCalibrationOptions& options);
 
 // The velocity fit as the fusion runs it: `livo` holds the IMU's own velocity changes when
-// options.fits_imu_velocity() (both series are then high-passed first, and the method says
-// so), the odometry's velocity otherwise (refine_time_offset_by_velocity as it is).
+// options.fits_imu_velocity() (the velocity difference at each GNSS sample is then high-passed
+// over the GNSS samples before it is squared, and the method says so), the odometry's
+// velocity otherwise (refine_time_offset_by_velocity as it is).
 TimeOffsetEstimate refine_time_offset(const std::vector<VelocitySample>& livo,
                                       const std::vector<VelocitySample>& gnss, double initial_s,
                                       const TimeCalibrationOptions& options);
 
 // The series minus its centred moving average over +- half_window_s, at the samples whose
 // window lies inside the series (the others are dropped). Removes what varies slowly (an
-// integrated accelerometer bias, a constant velocity error) and keeps the turns and speed
-// changes that time the offset; commutes with a time shift, so both series may be filtered on
-// their own clocks. `s` in increasing time.
+// integrated accelerometer bias, a constant velocity error). Filter a difference of two
+// series at common samples, not each series on its own: across a gap the window's mean is
+// not at its centre, and a moving series' mean then differs from its value there by the
+// slope times the shift. `s` in increasing time.
 std::vector<VelocitySample> high_pass(const std::vector<VelocitySample>& s, double half_window_s);
 
 // RMS of GNSS speed minus the interpolated LIVO speed at t - offset_s, over the GNSS samples

@@ -26,9 +26,12 @@ Eigen::Vector3d body_rate(double t, bool roll) {
 }
 
 // `gnss_late_ms`: each GNSS velocity is the motion's that many milliseconds after its tag (the
-// time offset in use that far off).
+// time offset in use that far off). `gyro_noise`: white noise on the rate each LIVO sample's
+// matrix is made of (rad/s per sample), and independent noise on its instrument's, unless
+// `instrument_shares_noise` (then the instrument is the regressor itself: least squares).
 Motion simulate(const Eigen::Vector3d& lever, bool roll, double noise_mps, std::mt19937& rng,
-                int gnss_late_ms = 0) {
+                int gnss_late_ms = 0, double gyro_noise = 0.0,
+                bool instrument_shares_noise = false) {
   std::normal_distribution<double> n(0.0, 1.0);
   Motion m;
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
@@ -41,7 +44,10 @@ Motion simulate(const Eigen::Vector3d& lever, bool roll, double noise_mps, std::
     if (k % 100 == 0) {
       // The IMU's integrated velocity drifts (accelerometer bias and tilt), slowly.
       const Eigen::Vector3d drift(0.01 * t, -0.004 * t, 1e-4 * t * t);
-      m.livo.push_back({t, v + drift, R * hat(w)});
+      const Eigen::Vector3d w_read = w + gyro_noise * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      const Eigen::Vector3d w_other =
+          instrument_shares_noise ? w_read : w + gyro_noise * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      m.livo.push_back({t, v + drift, R * hat(w_read), R * hat(w_other)});
     }
     if (k % 100 == 50 + gnss_late_ms) {
       const Eigen::Vector3d noise = noise_mps * Eigen::Vector3d(n(rng), n(rng), n(rng));
@@ -113,6 +119,54 @@ TEST(LeverArmCalibration, AnAxisNoTurnObservesStaysAtTheGuess) {
   EXPECT_LT((e.lever_arm.head<2>() - truth.head<2>()).norm(), 0.01) << e.lever_arm.transpose();
   EXPECT_NEAR(e.lever_arm.z(), guess.z(), 1e-3);
   EXPECT_GT(std::sqrt(e.covariance(2, 2)), 0.09);  // the prior's 0.1
+}
+
+TEST(LeverArmCalibration, GapsInTheGnssDoNotBiasTheFit) {
+  // GNSS velocities missing for 1.5 s of every 7 s (epochs without a solution) while the
+  // speed changes by up to 0.6 m/s^2: the rows are high-passed over the GNSS samples, so a
+  // gap moves the window's centre for the GNSS and the LIVO side alike.
+  std::mt19937 rng(35);
+  const Eigen::Vector3d truth(-0.5, 0.0, 0.45);
+  Motion m = simulate(truth, true, 0.02, rng);
+  std::vector<VelocitySample> kept;
+  for (const VelocitySample& g : m.gnss)
+    if (std::fmod(g.t_s, 7.0) >= 1.5) kept.push_back(g);
+  LeverArmCalibration c(LeverArmCalibrationOptions{});
+  EXPECT_GT(c.add(m.livo, kept, -1.0, 61.0), 300);
+  const LeverArmEstimate e = c.estimate(Eigen::Vector3d(-0.5, 0.0, 0.5));
+  ASSERT_TRUE(e.ok) << e.reason;
+  EXPECT_LT((e.lever_arm - truth).norm(), 0.03) << e.lever_arm.transpose();
+  EXPECT_NEAR(e.rms_mps, 0.02, 0.005);  // the Doppler noise, nothing of the gaps
+}
+
+TEST(LeverArmCalibration, TheGyroNoiseDoesNotDrawAnUnturnedAxisToZero) {
+  // A car (yaw only) whose rate matrices carry 10 mrad/s of gyro noise per sample: in roll
+  // and pitch that is all they have, so least squares reads the vertical arm as making no
+  // velocity and draws it from the guess toward zero, run after run; with the instrument
+  // (other gyro samples, independent noise) it scatters about the guess, and its sigma says
+  // it is not observed. Means over eight runs.
+  const Eigen::Vector3d truth(-0.5, 0.0, 0.45), guess(-0.45, 0.0, 0.5);
+  const int runs = 8;
+  double iv_x = 0.0, iv_z = 0.0, ls_z = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    std::mt19937 rng(40 + run);
+    const Motion independent = simulate(truth, false, 0.02, rng, 0, 0.01);
+    LeverArmCalibration iv(LeverArmCalibrationOptions{});
+    iv.add(independent.livo, independent.gnss, -1.0, 61.0);
+    const LeverArmEstimate e = iv.estimate(guess);
+    ASSERT_TRUE(e.ok) << e.reason;
+    EXPECT_GT(std::sqrt(e.covariance(2, 2)), 0.09);  // the prior's 0.1 or more
+    iv_x += e.lever_arm.x() / runs;
+    iv_z += e.lever_arm.z() / runs;
+    std::mt19937 rng2(40 + run);
+    const Motion shared = simulate(truth, false, 0.02, rng2, 0, 0.01, true);
+    LeverArmCalibration ls(LeverArmCalibrationOptions{});
+    ls.add(shared.livo, shared.gnss, -1.0, 61.0);
+    ls_z += ls.estimate(guess).lever_arm.z() / runs;
+  }
+  EXPECT_NEAR(iv_x, truth.x(), 0.03);  // 2 cm per run, along the ridge with the time offset
+  EXPECT_NEAR(iv_z, guess.z(), 0.05);
+  EXPECT_LT(ls_z, guess.z() - 0.15);
 }
 
 TEST(LeverArmCalibration, RefusesTooLittleOrDisorderedInput) {

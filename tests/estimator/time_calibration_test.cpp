@@ -244,6 +244,29 @@ TEST(TimeCalibration, ImuVelocityChangeTimesTheOffsetThroughABiasDrift) {
   EXPECT_LT(std::abs(e.offset_s - 0.12), 4.0 * e.sigma_s + 1e-4);
 }
 
+TEST(TimeCalibration, GapsInTheGnssDoNotBiasTheImuVelocityFit) {
+  // The same drifting IMU velocity, and GNSS with a 1.5 s gap every 10 s (epochs without a
+  // solution), some of them in the turns' 4 m/s^2. Filtered apart, each GNSS sample by a
+  // gap lost the acceleration times the shift of its window's centre; the difference
+  // high-passed over the GNSS samples has no such term.
+  std::mt19937 rng(25);
+  auto livo = sample_velocity(10.0, 0.0, 60.0, 0.0, 0.005, false, rng);
+  for (auto& s : livo) s.velocity_mps += Eigen::Vector3d(1.5, -0.7, 0.2) + 0.02 * s.t_s * Eigen::Vector3d(1, 1, 0);
+  std::vector<VelocitySample> gnss;
+  for (const VelocitySample& g : sample_velocity(10.0, 0.0, 60.0, 0.12, 0.05, false, rng)) {
+    if (std::fmod(g.t_s, 10.0) < 3.0 || std::fmod(g.t_s, 10.0) >= 4.5) gnss.push_back(g);
+  }
+  const TimeOffsetEstimate e = refine_time_offset(livo, gnss, 0.1, TimeCalibrationOptions{});
+  ASSERT_TRUE(e.ok) << e.reason;
+  EXPECT_NEAR(e.offset_s, 0.12, 0.003);
+  EXPECT_LT(e.rms_mps, 0.1);  // the GNSS's 0.05 m/s per axis: sqrt(3) 0.05 = 0.087
+  // What filtering each series on its own gives on the same data.
+  const double w = TimeCalibrationOptions{}.imu_high_pass_half_window_s;
+  const TimeOffsetEstimate apart =
+      refine_time_offset_by_velocity(high_pass(livo, w), high_pass(gnss, w), 0.1, TimeCalibrationOptions{});
+  EXPECT_GT(apart.rms_mps, 2.0 * e.rms_mps);
+}
+
 TEST(TimeCalibration, OptionsBindFromYaml) {
   const Config config = Config::from_string(
       "gnss_time_calibration:\n  max_offset_s: 0.3\n  grid_s: 0.01\n", "test.yaml");
