@@ -186,8 +186,8 @@ std::optional<DopplerTerm> make_doppler_term(const GnssObservation& observation,
 
 double predict_range_rate(const DopplerTerm& term, const Eigen::Vector3d& antenna_ecef,
                           const Eigen::Vector3d& antenna_velocity_ecef, double clock_drift_mps) {
-  return sagnac_range_rate_mps(term.satellite_ecef, term.satellite_velocity_ecef, antenna_ecef,
-                               antenna_velocity_ecef) +
+  return received_range_rate_mps(term.satellite_ecef, term.satellite_velocity_ecef, antenna_ecef,
+                                 antenna_velocity_ecef) +
          clock_drift_mps - term.satellite_clock_drift_mps;
 }
 
@@ -197,7 +197,8 @@ DopplerLinearization linearize_doppler(const DopplerTerm& term, const Eigen::Vec
   DopplerLinearization out;
   out.residual_mps = term.measured_range_rate_mps -
                      predict_range_rate(term, antenna_ecef, antenna_velocity_ecef, clock_drift_mps);
-  out.d_velocity = range_rate_velocity_gradient(term.satellite_ecef, antenna_ecef);
+  out.d_velocity =
+      range_rate_velocity_gradient(term.satellite_ecef, term.satellite_velocity_ecef, antenna_ecef);
   out.d_drift = 1.0;
   out.variance_m2s2 = term.variance_m2s2;
   return out;

@@ -73,9 +73,30 @@ double sagnac_range_rate_mps(const Eigen::Vector3d& satellite_ecef,
          kSagnacFactor * (vs.x() * rr.y() + rs.x() * vr.y() - vs.y() * rr.x() - rs.y() * vr.x());
 }
 
+namespace {
+double light_time_rate_factor(const Eigen::Vector3d& satellite_ecef,
+                              const Eigen::Vector3d& satellite_velocity_ecef,
+                              const Eigen::Vector3d& receiver_ecef) {
+  const Eigen::Vector3d unit = (satellite_ecef - receiver_ecef).normalized();
+  return 1.0 / (1.0 + unit.dot(satellite_velocity_ecef) / kSpeedOfLight);
+}
+}  // namespace
+
+double received_range_rate_mps(const Eigen::Vector3d& satellite_ecef,
+                               const Eigen::Vector3d& satellite_velocity_ecef,
+                               const Eigen::Vector3d& receiver_ecef,
+                               const Eigen::Vector3d& receiver_velocity_ecef) {
+  return light_time_rate_factor(satellite_ecef, satellite_velocity_ecef, receiver_ecef) *
+         sagnac_range_rate_mps(satellite_ecef, satellite_velocity_ecef, receiver_ecef,
+                               receiver_velocity_ecef);
+}
+
 Eigen::RowVector3d range_rate_velocity_gradient(const Eigen::Vector3d& satellite_ecef,
+                                                const Eigen::Vector3d& satellite_velocity_ecef,
                                                 const Eigen::Vector3d& receiver_ecef) {
-  return range_gradient(satellite_ecef, receiver_ecef);
+  // The Sagnac rate's receiver-velocity part, (OMGE/c)(xs vyr - ys vxr), is range_gradient's.
+  return light_time_rate_factor(satellite_ecef, satellite_velocity_ecef, receiver_ecef) *
+         range_gradient(satellite_ecef, receiver_ecef);
 }
 
 }  // namespace livgo::gnss

@@ -60,8 +60,20 @@ double sagnac_range_rate_mps(const Eigen::Vector3d& satellite_ecef,
                              const Eigen::Vector3d& receiver_ecef,
                              const Eigen::Vector3d& receiver_velocity_ecef);
 
-// d range rate / d receiver velocity: the same row as range_gradient.
+// What a Doppler measures: the rate of the received signal's range over receive time. The
+// signal left when the satellite was at rs(t - tau), and tau = range / c shrinks as the range
+// does, so over receive time the satellite's part moves (1 - d tau / dt) times as fast:
+// rate = sagnac_range_rate_mps / (1 + unit . vs / c), about range_rate^2 / c less (up to
+// 2 mm/s, most for low satellites; left out, the simulated logs' Doppler velocities sat
+// 1-2 mm/s low in height).
+double received_range_rate_mps(const Eigen::Vector3d& satellite_ecef,
+                               const Eigen::Vector3d& satellite_velocity_ecef,
+                               const Eigen::Vector3d& receiver_ecef,
+                               const Eigen::Vector3d& receiver_velocity_ecef);
+
+// d received_range_rate_mps / d receiver velocity.
 Eigen::RowVector3d range_rate_velocity_gradient(const Eigen::Vector3d& satellite_ecef,
+                                                const Eigen::Vector3d& satellite_velocity_ecef,
                                                 const Eigen::Vector3d& receiver_ecef);
 
 }  // namespace livgo::gnss

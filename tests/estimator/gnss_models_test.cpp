@@ -100,14 +100,38 @@ TEST(GnssGeometry, RangeRateIsTheTimeDerivativeOfTheRange) {
       (2.0 * dt);
   EXPECT_NEAR(sagnac_range_rate_mps(kSatellite, kSatelliteVelocity, kReceiver, kReceiverVelocity),
               numeric, 1e-5);
-  const Eigen::RowVector3d analytic = range_rate_velocity_gradient(kSatellite, kReceiver);
+  const Eigen::RowVector3d analytic =
+      range_rate_velocity_gradient(kSatellite, kSatelliteVelocity, kReceiver);
   const Eigen::MatrixXd J = numeric_jacobian(
       [&](const Eigen::VectorXd& d) {
-        return scalar(sagnac_range_rate_mps(kSatellite, kSatelliteVelocity, kReceiver,
-                                            kReceiverVelocity + Eigen::Vector3d(d)));
+        return scalar(received_range_rate_mps(kSatellite, kSatelliteVelocity, kReceiver,
+                                              kReceiverVelocity + Eigen::Vector3d(d)));
       },
       3, 1.0);
   EXPECT_LT((analytic - J).norm(), 1e-10);
+}
+
+TEST(GnssGeometry, TheReceivedRangeRateIsTheRateOverReceiveTime) {
+  // The range a signal received at t travelled: from where the satellite was when it left
+  // (light-time iteration; kSatellite is there for the signal received at t = 0) to the
+  // receiver at t. Its rate over t, numerically, against the model; the plain geometric rate
+  // misses it by about rate^2 / c.
+  const double tau0 = sagnac_range_m(kSatellite, kReceiver) / kSpeedOfLight;
+  auto received_range = [&](double t) {
+    const Eigen::Vector3d receiver = kReceiver + kReceiverVelocity * t;
+    auto satellite = [&](double tau) { return kSatellite + kSatelliteVelocity * (t - tau + tau0); };
+    double tau = tau0;
+    for (int i = 0; i < 8; ++i) tau = sagnac_range_m(satellite(tau), receiver) / kSpeedOfLight;
+    return sagnac_range_m(satellite(tau), receiver);
+  };
+  const double h = 1e-3;
+  const double numeric = (received_range(h) - received_range(-h)) / (2.0 * h);
+  const double model =
+      received_range_rate_mps(kSatellite, kSatelliteVelocity, kReceiver, kReceiverVelocity);
+  const double geometric =
+      sagnac_range_rate_mps(kSatellite, kSatelliteVelocity, kReceiver, kReceiverVelocity);
+  EXPECT_NEAR(model, numeric, 2e-5);
+  EXPECT_GT(std::abs(geometric - numeric), 20.0 * std::abs(model - numeric));
 }
 
 TEST(GnssModels, PseudorangeJacobians) {
