@@ -15,11 +15,14 @@ smoother:
   enable: true
 
 # The fusion's Doppler rows off (the Doppler still times the GNSS against the odometry and
-# feeds the bootstrap's GNSS-only filter, hence the alignment). On the simulated drive they cost
-# accuracy, in the shape and the absolute alike, ENU / ATE m with -> without: seed 1 0.311 /
-# 0.112 -> 0.280 / 0.081, seed 2 0.274 / 0.074 -> 0.255 / 0.069 (LIO alone 0.112 and 0.239).
-# Why was not found: a measured setting, not an understood one. Not for the other platforms as
-# they stand: the handheld campus walk went 0.325 / 0.034 -> 0.338 / 0.092 (open 0.156 / 0.103
-# -> 0.142 / 0.100, UAV 0.324 / 0.195 -> 0.320 / 0.176).
+# feeds the GNSS-only filter of the bootstrap and the alignment). On the simulated drive they
+# cost accuracy, in the shape and the absolute alike, ENU / ATE m with -> without: seed 1
+# 0.287 / 0.124 -> 0.219 / 0.073 (LIO alone 0.112); the session before 0.311 / 0.112 ->
+# 0.280 / 0.081, seed 2 0.274 / 0.074 -> 0.255 / 0.069. A car's odometry holds its velocity on
+# a street, so the rows add little; what they add wrong may be the Doppler velocities' steady
+# 1.5-3.8 mm/s north on the simulated logs, half of it BeiDou's (README "GNSS fusion"), not
+# resolved. Not for the other platforms as they stand: the handheld campus walk went 0.325 /
+# 0.034 -> 0.338 / 0.092 without them (open 0.156 / 0.103 -> 0.142 / 0.100, UAV 0.324 / 0.195
+# -> 0.320 / 0.176).
 gnss:
   use_doppler: false
