@@ -75,6 +75,8 @@ const char* to_string(FusionMode mode) {
 void GnssFusionOptions::bind(ConfigSection& s) {
   s.field("enable", enable, "tightly coupled GNSS updates (needs GNSS topics or --obs/--nav)");
   s.field("use_doppler", use_doppler, "Doppler rows");
+  s.field("doppler_iono_free", doppler_iono_free,
+          "Doppler rows from two signals' iono-free combination where a second signal has one");
   s.field("use_tdcp", use_tdcp, "TDCP rows against the previous epoch (the anchor)");
   s.field("tdcp_anchor_uncertainty", tdcp_anchor_uncertainty,
           "the TDCP anchor keeps its uncertainty and correlation with the state (false: exact)");
@@ -770,6 +772,16 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
       if (doppler_raim) {
         count(MeasurementType::doppler, Outcome::raim);
       } else if (auto term = gnss::make_doppler_term(*primary, *satellite, variance)) {
+        if (options_.doppler_iono_free) {
+          for (const GnssObservation& o : epoch.observations) {
+            if (o.sat != s.sat || o.code == primary->code) continue;
+            if (const auto iono_free = gnss::iono_free_range_rate(*primary, o)) {
+              term->measured_range_rate_mps = iono_free->range_rate_mps;
+              term->variance_m2s2 *= iono_free->noise_factor * iono_free->noise_factor;
+              break;
+            }
+          }
+        }
         GnssRow row;
         row.type = RowType::doppler;
         row.sat = s.sat;

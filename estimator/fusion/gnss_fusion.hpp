@@ -61,6 +61,12 @@ inline gnss::GnssFilterOptions fusion_filter_options() {
 struct GnssFusionOptions {
   bool enable = false;
   bool use_doppler = true;
+  // The Doppler rows as the iono-free combination of two signals' Doppler where a satellite
+  // has a second one (noise about 3x for L1/L2): one signal's Doppler carries the rate of the
+  // ionosphere's change, which no model here predicts (millimetres per second per satellite,
+  // steady for minutes: a velocity bias the rows then pull the state with). Single-frequency
+  // receivers keep the one signal's rows.
+  bool doppler_iono_free = true;
   bool use_tdcp = true;
   // The TDCP anchor (the previous epoch's antenna and clocks) keeps its uncertainty and its
   // correlation with the state, carried through propagation and the LiDAR updates (a Schmidt

@@ -169,6 +169,16 @@ double measured_range_rate_mps(const GnssObservation& observation) {
   return -observation.wavelength_m() * observation.doppler_hz;
 }
 
+std::optional<IonoFreeRangeRate> iono_free_range_rate(const GnssObservation& first,
+                                                      const GnssObservation& second) {
+  const double r1 = measured_range_rate_mps(first), r2 = measured_range_rate_mps(second);
+  const double f1 = first.frequency_hz, f2 = second.frequency_hz;
+  if (!std::isfinite(r1) || !std::isfinite(r2) || !(std::abs(f1 - f2) >= 1e7)) return std::nullopt;
+  const double d = f1 * f1 - f2 * f2;
+  const double a1 = f1 * f1 / d, a2 = f2 * f2 / d;
+  return IonoFreeRangeRate{a1 * r1 - a2 * r2, std::sqrt(a1 * a1 + a2 * a2)};
+}
+
 std::optional<DopplerTerm> make_doppler_term(const GnssObservation& observation,
                                              const SatelliteAtTransmission& satellite,
                                              double variance_m2s2) {

@@ -149,6 +149,18 @@ PseudorangeLinearization linearize_pseudorange(const PseudorangeTerm& term,
 // -lambda D (RTKLIB sign: positive D when approaching), m/s; NaN when D or f is missing.
 double measured_range_rate_mps(const GnssObservation& observation);
 
+// The iono-free combination of two signals' range rates, a1 r1 - a2 r2 (IonoFreeCoefficients
+// of their frequencies), and the factor its sigma is of one signal's, sqrt(a1^2 + a2^2) (2.98
+// for L1/L2). A carrier's Doppler carries the rate of the ionosphere's change with the
+// opposite sign of the code's delay, (f_L1/f)^2 times the L1 rate: the combination removes it.
+// nullopt without two finite Dopplers on frequencies 10 MHz or more apart.
+struct IonoFreeRangeRate {
+  double range_rate_mps = 0.0;
+  double noise_factor = 1.0;
+};
+std::optional<IonoFreeRangeRate> iono_free_range_rate(const GnssObservation& first,
+                                                      const GnssObservation& second);
+
 struct DopplerTerm {
   SatelliteId sat;
   double measured_range_rate_mps = 0.0;  // -lambda D
