@@ -143,6 +143,7 @@ GnssFusion::GnssFusion(GnssFusionOptions options, Eigen::Vector3d lever_arm_gues
                                                     : default_mode_threshold),
       navigation_(std::make_unique<rtk::Navigation>()),
       lever_arm_calibration_(options_.lever_arm_calibration),
+      second_signals_(gnss::parse_signals(options_.spp.second_signals, "gnss.spp.second_signals")),
       slips_(options_.bootstrap_filter.cycle_slip) {
   ionosphere_leveller_ = gnss::IonosphereLeveller(options_.levelled_ionosphere, options_.spp);
   // The filters keep a reference to the navigation set: it stays this object, reassigned.
@@ -720,8 +721,11 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
       continue;
     }
     const GnssObservation* primary = nullptr;
+    std::vector<const GnssObservation*> of_satellite;
     for (const GnssObservation& o : epoch.observations) {
-      if (o.sat == s.sat && o.code == s.code.code) primary = &o;
+      if (o.sat != s.sat) continue;
+      of_satellite.push_back(&o);
+      if (o.code == s.code.code) primary = &o;
     }
     const std::optional<ClockSystem> clock = clock_system_of(s.sat.system);
     if (!primary || !clock || !clock_initialized_[static_cast<size_t>(*clock)]) {
@@ -771,17 +775,11 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
           primary->cn0_dbhz);
       if (doppler_raim) {
         count(MeasurementType::doppler, Outcome::raim);
-      } else if (auto term = gnss::make_doppler_term(*primary, *satellite, variance)) {
-        if (options_.doppler_iono_free) {
-          for (const GnssObservation& o : epoch.observations) {
-            if (o.sat != s.sat || o.code == primary->code) continue;
-            if (const auto iono_free = gnss::iono_free_range_rate(*primary, o)) {
-              term->measured_range_rate_mps = iono_free->range_rate_mps;
-              term->variance_m2s2 *= iono_free->noise_factor * iono_free->noise_factor;
-              break;
-            }
-          }
-        }
+      } else if (auto term = gnss::make_doppler_term(
+                     *primary, *satellite, variance,
+                     options_.doppler_iono_free
+                         ? gnss::pick_signal(of_satellite, second_signals_, options_.spp, primary)
+                         : nullptr)) {
         GnssRow row;
         row.type = RowType::doppler;
         row.sat = s.sat;

@@ -409,6 +409,8 @@ class GnssFusion {
     return options_.refine_time_offset || options_.lever_arm_calibration.enable;
   }
   LeverArmCalibration lever_arm_calibration_;
+  // spp.second_signals, parsed: the iono-free Doppler's second signal, by preference.
+  std::vector<gnss::SignalId> second_signals_;
   std::optional<Time> lever_arm_added_until_;  // LIVO time
   std::vector<TimeOffsetRefinement> time_offset_refinements_;
   std::optional<Time> last_refine_sample_, last_refine_;

@@ -80,7 +80,8 @@ class LeverArmCalibration {
   // Adds the GNSS velocities (`gnss`, ENU, each at its LIVO time: the time offset removed)
   // whose time is in (from_s, to_s]. The fit's rows (at the GNSS velocities inside the LIVO
   // span) are high-passed over their whole span first, so pass enough context around the
-  // interval; rows without a full window on either side are skipped. Each series in increasing time. Returns how many were added.
+  // interval; rows without a full window on either side are skipped. Each series in
+  // increasing time. Returns how many were added.
   int add(const std::vector<LeverArmLivoSample>& livo, const std::vector<VelocitySample>& gnss,
           double from_s, double to_s);
 

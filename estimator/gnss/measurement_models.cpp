@@ -169,21 +169,19 @@ double measured_range_rate_mps(const GnssObservation& observation) {
   return -observation.wavelength_m() * observation.doppler_hz;
 }
 
-std::optional<IonoFreeRangeRate> iono_free_range_rate(const GnssObservation& first,
-                                                      const GnssObservation& second) {
-  const double r1 = measured_range_rate_mps(first), r2 = measured_range_rate_mps(second);
-  const double f1 = first.frequency_hz, f2 = second.frequency_hz;
-  if (!std::isfinite(r1) || !std::isfinite(r2) || !(std::abs(f1 - f2) >= 1e7)) return std::nullopt;
-  const double d = f1 * f1 - f2 * f2;
-  const double a1 = f1 * f1 / d, a2 = f2 * f2 / d;
-  return IonoFreeRangeRate{a1 * r1 - a2 * r2, std::sqrt(a1 * a1 + a2 * a2)};
-}
-
 std::optional<DopplerTerm> make_doppler_term(const GnssObservation& observation,
                                              const SatelliteAtTransmission& satellite,
-                                             double variance_m2s2) {
-  const double rate = measured_range_rate_mps(observation);
+                                             double variance_m2s2, const GnssObservation* second) {
+  double rate = measured_range_rate_mps(observation);
   if (!std::isfinite(rate)) return std::nullopt;
+  const double second_rate = second ? measured_range_rate_mps(*second) : kNaN;
+  // Same band (or two GLONASS FDMA signals of one band): no ionosphere information.
+  if (std::isfinite(second_rate) && std::abs(observation.frequency_hz - second->frequency_hz) >= 1e6) {
+    const IonoFreeCoefficients k =
+        iono_free_coefficients(observation.frequency_hz, second->frequency_hz);
+    rate = k.a1 * rate - k.a2 * second_rate;
+    variance_m2s2 *= k.a1 * k.a1 + k.a2 * k.a2;
+  }
   DopplerTerm term;
   term.sat = observation.sat;
   term.measured_range_rate_mps = rate;

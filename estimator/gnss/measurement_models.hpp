@@ -149,18 +149,6 @@ PseudorangeLinearization linearize_pseudorange(const PseudorangeTerm& term,
 // -lambda D (RTKLIB sign: positive D when approaching), m/s; NaN when D or f is missing.
 double measured_range_rate_mps(const GnssObservation& observation);
 
-// The iono-free combination of two signals' range rates, a1 r1 - a2 r2 (IonoFreeCoefficients
-// of their frequencies), and the factor its sigma is of one signal's, sqrt(a1^2 + a2^2) (2.98
-// for L1/L2). A carrier's Doppler carries the rate of the ionosphere's change with the
-// opposite sign of the code's delay, (f_L1/f)^2 times the L1 rate: the combination removes it.
-// nullopt without two finite Dopplers on frequencies 10 MHz or more apart.
-struct IonoFreeRangeRate {
-  double range_rate_mps = 0.0;
-  double noise_factor = 1.0;
-};
-std::optional<IonoFreeRangeRate> iono_free_range_rate(const GnssObservation& first,
-                                                      const GnssObservation& second);
-
 struct DopplerTerm {
   SatelliteId sat;
   double measured_range_rate_mps = 0.0;  // -lambda D
@@ -170,10 +158,16 @@ struct DopplerTerm {
   double variance_m2s2 = 1.0;
 };
 
-// nullopt when the observation has no usable Doppler.
+// nullopt when the observation has no usable Doppler. With `second` (another signal of the
+// satellite) the range rate is the two Dopplers' iono-free combination, a1 r1 - a2 r2
+// (iono_free_coefficients), its variance times a1^2 + a2^2 (8.9 for L1/L2): a carrier's
+// Doppler carries the rate of the ionosphere's change, which no model here predicts, with the
+// phase's sign, (f_L1/f)^2 times the L1 rate, and the combination removes it. A `second`
+// without a Doppler, or in the same band, leaves the one signal's.
 std::optional<DopplerTerm> make_doppler_term(const GnssObservation& observation,
                                              const SatelliteAtTransmission& satellite,
-                                             double variance_m2s2);
+                                             double variance_m2s2,
+                                             const GnssObservation* second = nullptr);
 
 // The receiver clock drift is common to all systems (c dt_r_dot, m/s).
 double predict_range_rate(const DopplerTerm& term, const Eigen::Vector3d& antenna_ecef,

@@ -134,10 +134,10 @@ TEST(GnssGeometry, TheReceivedRangeRateIsTheRateOverReceiveTime) {
   EXPECT_GT(std::abs(geometric - numeric), 20.0 * std::abs(model - numeric));
 }
 
-TEST(GnssModels, IonoFreeRangeRateRemovesTheIonosphereRate) {
+TEST(GnssModels, AnIonoFreeDopplerTermRemovesTheIonosphereRate) {
   // A range rate of -420.3 m/s and an L1 ionosphere growing by 4 mm/s: each carrier's range
-  // rate is the geometry's less (f_L1/f)^2 times that (the phase advances); the combination
-  // gives the geometry's back.
+  // rate is the geometry's less (f_L1/f)^2 times that (the phase advances); the term from both
+  // gives the geometry's back, its variance the combination's.
   const double f1 = 1575.42e6, f2 = 1227.60e6, rate = -420.3, iono_l1_rate = 0.004;
   GnssObservation l1, l2;
   l1.frequency_hz = f1;
@@ -146,15 +146,23 @@ TEST(GnssModels, IonoFreeRangeRateRemovesTheIonosphereRate) {
   l2.code = {'2', 'L'};
   l1.doppler_hz = -(rate - iono_l1_rate) / (kSpeedOfLight / f1);
   l2.doppler_hz = -(rate - iono_l1_rate * (f1 / f2) * (f1 / f2)) / (kSpeedOfLight / f2);
-  const auto combined = iono_free_range_rate(l1, l2);
-  ASSERT_TRUE(combined);
-  EXPECT_NEAR(combined->range_rate_mps, rate, 1e-9);
-  EXPECT_NEAR(measured_range_rate_mps(l1), rate - iono_l1_rate, 1e-9);
-  EXPECT_NEAR(combined->noise_factor, 2.978, 1e-3);
-  GnssObservation same = l1;  // one frequency twice, or a missing Doppler: nothing
-  EXPECT_FALSE(iono_free_range_rate(l1, same));
+  const SatelliteAtTransmission satellite{};
+  const std::optional<DopplerTerm> single = make_doppler_term(l1, satellite, 1e-4);
+  const std::optional<DopplerTerm> combined = make_doppler_term(l1, satellite, 1e-4, &l2);
+  ASSERT_TRUE(single && combined);
+  EXPECT_NEAR(single->measured_range_rate_mps, rate - iono_l1_rate, 1e-9);
+  EXPECT_NEAR(combined->measured_range_rate_mps, rate, 1e-9);
+  EXPECT_NEAR(combined->variance_m2s2 / 1e-4, 2.978 * 2.978, 1e-2);
+  // A second signal in the same band, or without a Doppler: the one signal's term.
+  GnssObservation same_band = l1;
+  same_band.code = {'1', 'W'};
+  EXPECT_NEAR(make_doppler_term(l1, satellite, 1e-4, &same_band)->measured_range_rate_mps,
+              rate - iono_l1_rate, 1e-9);
   l2.doppler_hz = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_FALSE(iono_free_range_rate(l1, l2));
+  const std::optional<DopplerTerm> no_second = make_doppler_term(l1, satellite, 1e-4, &l2);
+  ASSERT_TRUE(no_second);
+  EXPECT_NEAR(no_second->measured_range_rate_mps, rate - iono_l1_rate, 1e-9);
+  EXPECT_NEAR(no_second->variance_m2s2, 1e-4, 1e-15);
 }
 
 TEST(GnssModels, PseudorangeJacobians) {
