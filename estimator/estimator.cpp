@@ -119,7 +119,13 @@ void Estimator::feed_gnss(GnssEpoch epoch) {
   gnss_->level_ionosphere(epoch);
   if (!gnss_->georeferenced()) {
     // Bootstrap: the epoch only needs the LIVO history, not the filter at its time.
-    if (gnss_->add_bootstrap_epoch(epoch, state_.gravity)) {
+    const bool georeferenced = gnss_->add_bootstrap_epoch(epoch, state_.gravity);
+    if (!georeferenced && start_speed_unknown_) {
+      check_gnss_start_speed(epoch);
+    } else if (!georeferenced && start_tilt_due_) {
+      check_gnss_start_tilt();
+    }
+    if (georeferenced) {
       const fusion::Georeference& g = *gnss_->georeference();
       std::ostringstream o;
       o.precision(4);
@@ -590,6 +596,8 @@ bool Estimator::check_start_motion(const std::vector<Eigen::Vector3d>& body, Fra
       options_.voxel_map, options_.lidar_update);
   if (!m.measured) {
     events_.push_back("start motion not measured at " + state_.t.to_iso_gpst() + ": " + m.reason);
+    start_speed_unknown_ = gnss_ && options_.start_motion.gnss_speed;
+    start_checked_at_ = state_.t;
     return false;
   }
   const Eigen::Vector3d displacement = first.state.R * m.translation;
@@ -598,13 +606,8 @@ bool Estimator::check_start_motion(const std::vector<Eigen::Vector3d>& body, Fra
   // A moving start: the pose and velocity the scans say, the velocity's prior reset to their
   // sigma; the two scans were undistorted as if standing, so the map starts over.
   state_.p = first.state.p + displacement;
-  state_.v = velocity;
   const double sv = options_.start_motion.velocity_sigma_mps;
-  covariance_.middleRows<3>(esikf::idx::vel).setZero();
-  covariance_.middleCols<3>(esikf::idx::vel).setZero();
-  covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel) = Eigen::Matrix3d::Identity() * sv * sv;
-  map_ = std::make_unique<lidar::VoxelMap>(options_.voxel_map);
-  map_started_ = false;
+  restart_at_velocity(velocity, Eigen::Matrix3d::Identity() * sv * sv);
   std::ostringstream msg;
   msg << "moving start: " << velocity.norm() << " m/s between the first two scans (lambda_min "
       << static_cast<int>(m.lambda_min_position) << " m^-2); velocity set, map restarted";
@@ -612,6 +615,82 @@ bool Estimator::check_start_motion(const std::vector<Eigen::Vector3d>& body, Fra
   r.status = FrameStatus::imu_only;
   r.reason = msg.str();
   return true;
+}
+
+void Estimator::restart_at_velocity(const Eigen::Vector3d& velocity,
+                                    const Eigen::Matrix3d& covariance) {
+  state_.v = velocity;
+  covariance_.middleRows<3>(esikf::idx::vel).setZero();
+  covariance_.middleCols<3>(esikf::idx::vel).setZero();
+  covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel) = covariance;
+  map_ = std::make_unique<lidar::VoxelMap>(options_.voxel_map);
+  map_started_ = false;
+}
+
+void Estimator::check_gnss_start_speed(const GnssEpoch& epoch) {
+  const std::optional<Eigen::Vector3d> gnss_velocity = gnss_->bootstrap_velocity_enu(epoch.t);
+  if (!gnss_velocity) {
+    if (diff_seconds(state_.t, start_checked_at_) > options_.start_motion.gnss_wait_s) {
+      start_speed_unknown_ = false;
+      events_.push_back("start motion unknown at " + state_.t.to_iso_gpst() +
+                        ": no GNSS velocity within start_motion.gnss_wait_s of the start; "
+                        "the initialiser's velocity is kept");
+    }
+    return;
+  }
+  start_speed_unknown_ = false;
+  const lidar::GnssStartVelocity start = lidar::start_velocity_from_gnss(
+      state_.R, -state_.gravity, *gnss_velocity, state_.v, options_.start_motion);
+  if (!start.set) {
+    events_.push_back("start motion by GNSS at " + state_.t.to_iso_gpst() + ": " + start.reason +
+                      "; the odometry's velocity is kept");
+    return;
+  }
+  restart_at_velocity(start.velocity_G, start.covariance);
+  // The frames so far moved at the initialiser's velocity: no speed to match GNSS against.
+  gnss_->forget_livo_history();
+  start_tilt_due_ = options_.start_motion.gnss_tilt_fit_s > 0.0;
+  start_restarted_at_ = state_.t;
+  start_G_R_enu_ = start.G_R_enu;
+  std::ostringstream msg;
+  msg.precision(4);
+  msg << "moving start from GNSS: " << start.velocity_G.norm()
+      << " m/s (the Doppler speed along the forward axis; the scans could not tell) at "
+      << state_.t.to_iso_gpst() << "; velocity set, map restarted";
+  events_.push_back(msg.str());
+}
+
+void Estimator::check_gnss_start_tilt() {
+  if (diff_seconds(state_.t, start_restarted_at_) < options_.start_motion.gnss_tilt_fit_s) return;
+  start_tilt_due_ = false;
+  const std::optional<fusion::GnssFusion::BootstrapRates> rates = gnss_->bootstrap_rates();
+  if (!rates) {
+    events_.push_back("start tilt not checked at " + state_.t.to_iso_gpst() +
+                      ": too few GNSS velocities since the moving start");
+    return;
+  }
+  // What the platform did (GNSS, turned into G) minus what the propagation made of it: the
+  // gravity's error, whose horizontal part is the start's tilt (the vertical the LiDAR holds).
+  const Eigen::Vector3d up = -state_.gravity.normalized();
+  Eigen::Vector3d correction = start_G_R_enu_ * rates->gnss_acceleration_enu - rates->imu_gain_rate_G;
+  correction -= correction.dot(up) * up;
+  const double g = state_.gravity.norm();
+  // G re-levelled about the current position: the attitude turns by what takes the corrected
+  // gravity onto G's, so gravity stays where G (and the GNSS velocity's turn into G) has it.
+  // The map, laid at the old tilt, starts over.
+  const Eigen::Vector3d corrected = (state_.gravity + correction).normalized();
+  const Eigen::Matrix3d relevel =
+      Eigen::Quaterniond::FromTwoVectors(corrected, state_.gravity.normalized()).toRotationMatrix();
+  state_.R = relevel * state_.R;
+  restart_at_velocity(start_G_R_enu_ * rates->gnss_velocity_enu,
+                      covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel));
+  gnss_->forget_livo_history();  // the frames so far carry the old tilt's velocity drift
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "start tilt from GNSS at " << state_.t.to_iso_gpst() << ": gravity turned by "
+      << 1e3 * std::atan2(correction.norm(), g) << " mrad (velocity change by GNSS against the "
+      << "IMU's over " << rates->span_s << " s, " << rates->gnss_samples << " epochs); velocity set again, map restarted";
+  events_.push_back(msg.str());
 }
 
 }  // namespace livgo

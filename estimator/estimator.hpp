@@ -194,6 +194,20 @@ class Estimator {
   // The second frame: whether the first two scans moved; when they did, the velocity is set
   // from them and the map restarts (returns true: the frame lays no map).
   bool check_start_motion(const std::vector<Eigen::Vector3d>& body, FrameResult& r);
+  // The scans could not tell whether the start moved: the first GNSS velocity decides
+  // (StartMotionOptions::gnss_speed), until gnss_wait_s after start_checked_at_.
+  bool start_speed_unknown_ = false;
+  Time start_checked_at_;
+  void check_gnss_start_speed(const GnssEpoch& epoch);
+  // After such a start, gnss_tilt_fit_s later: the gravity's tilt from the velocity change
+  // GNSS saw against the IMU's (StartMotionOptions::gnss_tilt_fit_s).
+  bool start_tilt_due_ = false;
+  Time start_restarted_at_;
+  Eigen::Matrix3d start_G_R_enu_ = Eigen::Matrix3d::Identity();
+  void check_gnss_start_tilt();
+  // A moving start: this velocity and its covariance (cross terms cleared), and the map
+  // restarts with the next frame (the scans so far were undistorted at the old velocity).
+  void restart_at_velocity(const Eigen::Vector3d& velocity, const Eigen::Matrix3d& covariance);
   // NavState::map_offset is a state: after the georeference, when a walk rate is set.
   bool map_offset_estimated() const {
     return gnss_ && gnss_->georeferenced() && gnss_->estimates_map_offset();

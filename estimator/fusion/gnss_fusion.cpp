@@ -274,6 +274,55 @@ bool GnssFusion::add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector
   return try_initialize(gravity_G, epoch.t);
 }
 
+std::optional<Eigen::Vector3d> GnssFusion::bootstrap_velocity_enu(Time t_gnss) const {
+  if (bootstrap_.empty() || !bootstrap_.back().has_speed || bootstrap_.back().t_gnss != t_gnss) {
+    return std::nullopt;
+  }
+  return bootstrap_.back().velocity_enu;
+}
+
+namespace {
+// Least-squares line y = a + b (t - t_end) through (t, y): returns {a, b}.
+template <typename Sample>
+std::pair<Eigen::Vector3d, Eigen::Vector3d> fit_line(const std::vector<Sample>& samples,
+                                                     double t_end) {
+  double st = 0, stt = 0;
+  Eigen::Vector3d sy = Eigen::Vector3d::Zero(), sty = Eigen::Vector3d::Zero();
+  for (const auto& [t, y] : samples) {
+    const double u = t - t_end;
+    st += u;
+    stt += u * u;
+    sy += y;
+    sty += u * y;
+  }
+  const double n = static_cast<double>(samples.size());
+  const double det = n * stt - st * st;
+  const Eigen::Vector3d slope = (n * sty - st * sy) / det;
+  return {(sy - slope * st) / n, slope};
+}
+}  // namespace
+
+std::optional<GnssFusion::BootstrapRates> GnssFusion::bootstrap_rates(int min_samples) const {
+  if (static_cast<int>(livo_.size()) < min_samples) return std::nullopt;
+  const Time t0 = livo_.front().t, t1 = livo_.back().t;
+  std::vector<std::pair<double, Eigen::Vector3d>> gain, velocity;
+  for (const auto& s : livo_) gain.emplace_back(diff_seconds(s.t, t0), s.imu_velocity_gain);
+  for (const auto& b : bootstrap_) {
+    if (b.has_speed && !(b.t_gnss < t0) && !(t1 < b.t_gnss)) {
+      velocity.emplace_back(diff_seconds(b.t_gnss, t0), b.velocity_enu);
+    }
+  }
+  if (static_cast<int>(velocity.size()) < min_samples) return std::nullopt;
+  BootstrapRates out;
+  out.span_s = diff_seconds(t1, t0);
+  out.gnss_samples = static_cast<int>(velocity.size());
+  out.imu_gain_rate_G = fit_line(gain, out.span_s).second;
+  const auto [v_end, a] = fit_line(velocity, velocity.back().first);
+  out.gnss_velocity_enu = v_end;
+  out.gnss_acceleration_enu = a;
+  return out;
+}
+
 bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss) {
   ++init_attempts_;
   if (livo_.size() < 2) {
@@ -291,7 +340,10 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
   }
   TimeOffsetEstimate offset =
       estimate_time_offset(livo_speed, gnss_speed, options_.time_calibration);
-  if (!offset.ok) {
+  // A speed misfit still falling at the edge of the DTW's refinement window: no offset to
+  // georeference on, but a start for the velocity fit below (which has its own window).
+  const bool speed_fit_at_edge = !offset.ok && offset.at_search_edge;
+  if (!offset.ok && !speed_fit_at_edge) {
     bootstrap_status_ = "time calibration: " + offset.reason;
     return false;
   }
@@ -341,22 +393,38 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     for (const auto& b : bootstrap_) {
       if (b.has_speed) gnss_velocity.push_back({diff_seconds(b.t_gnss, t0), b.velocity_enu});
     }
-    const TimeOffsetEstimate by_velocity =
+    TimeOffsetEstimate by_velocity =
         refine_time_offset(livo_velocity, gnss_velocity, offset.offset_s, tc);
     bool timed = false;
-    if (by_velocity.ok) {
-      Aligned again = align(by_velocity.offset_s);
-      if (again.alignment.ok) {
-        offset = by_velocity;
-        aligned = std::move(again);
-        timed = true;
-      }
-    }
+    auto take = [&](const TimeOffsetEstimate& estimate) {
+      Aligned again = align(estimate.offset_s);
+      if (!again.alignment.ok) return false;
+      offset = estimate;
+      aligned = std::move(again);
+      return true;
+    };
+    if (by_velocity.ok) timed = take(by_velocity);
     if (!first_speed_calibration_) first_speed_calibration_ = now_gnss;
     const double waited = diff_seconds(now_gnss, *first_speed_calibration_);
     if (!timed && waited < tc.wait_for_velocity_s) {
       bootstrap_status_ = "time calibration: waiting for turns or speed changes to time the "
                           "offset by the velocity (" + by_velocity.reason + ")";
+      return false;
+    }
+    if (!timed && by_velocity.at_search_edge) {
+      // The speed DTW is off by more than the window (a flight at cruise: its speed changes by
+      // tenths of m/s, the odometry's speed error is about as large): the whole band.
+      TimeCalibrationOptions wide = tc;
+      wide.velocity_window_s = tc.max_offset_s;
+      by_velocity = refine_time_offset(livo_velocity, gnss_velocity, 0.0, wide);
+    }
+    if (!timed && by_velocity.samples >= 3 && !by_velocity.at_search_edge &&
+        by_velocity.sigma_s <= tc.max_velocity_sigma_after_wait_s) {
+      timed = take(by_velocity);
+    }
+    if (!timed && speed_fit_at_edge) {
+      bootstrap_status_ = "time calibration: " + offset.reason + "; the velocity fit: " +
+                          by_velocity.reason;
       return false;
     }
   }

@@ -283,6 +283,26 @@ class GnssFusion {
   // observations (gnss/ionosphere_leveller.hpp; nothing when levelled_ionosphere is off).
   void level_ionosphere(GnssEpoch& epoch);
   bool add_bootstrap_epoch(const GnssEpoch& epoch, const Eigen::Vector3d& gravity_G);
+  // The Doppler velocity (ENU, m/s) of the bootstrap epoch tagged t_gnss, when that epoch had
+  // a solution with one (the estimator's start check, lidar::start_velocity_from_gnss).
+  std::optional<Eigen::Vector3d> bootstrap_velocity_enu(Time t_gnss) const;
+  // The odometry restarted at another velocity: the frames recorded so far would pair the
+  // GNSS speeds with a motion that was not the rig's.
+  void forget_livo_history() { livo_.clear(); }
+  // Straight-line fits over the LIVO frames recorded since the last forget_livo_history()
+  // and the bootstrap's Doppler velocities in the same span (the clocks' offset, a tenth of a
+  // second, does not move a slope): what the IMU propagation made of the motion against what
+  // GNSS saw. Their difference is the gravity's error when the start's gravity came from an
+  // accelerating window (the estimator's moving start by GNSS). Empty with fewer than
+  // `min_samples` of either.
+  struct BootstrapRates {
+    Eigen::Vector3d gnss_acceleration_enu = Eigen::Vector3d::Zero();
+    Eigen::Vector3d gnss_velocity_enu = Eigen::Vector3d::Zero();  // the fit at the newest epoch
+    Eigen::Vector3d imu_gain_rate_G = Eigen::Vector3d::Zero();    // of LivoSample::imu_velocity_gain
+    double span_s = 0.0;
+    int gnss_samples = 0;
+  };
+  std::optional<BootstrapRates> bootstrap_rates(int min_samples = 5) const;
 
   // Right after the georeference: the state conditioned on the bootstrap's newest GNSS-only
   // position (see condition_on_fix).

@@ -28,6 +28,9 @@ void TimeCalibrationOptions::bind(ConfigSection& s) {
   s.field("wait_for_velocity_s", wait_for_velocity_s,
           "bootstrap: wait this long after the first speed DTW for a velocity fit before "
           "georeferencing on the speed DTW alone, s");
+  s.field("max_velocity_sigma_after_wait_s", max_velocity_sigma_after_wait_s,
+          "after that wait: a velocity fit with a standard error up to this is taken over the "
+          "speed DTW, s");
 }
 
 const char* to_string(TimeOffsetEstimate::Method method) {
@@ -252,6 +255,7 @@ TimeOffsetEstimate estimate_time_offset(const std::vector<SpeedSample>& livo,
                       e.rms_mps, o.max_rms_mps);
   } else if (b - a > 2 * edge && (e.offset_s - a < edge || b - e.offset_s < edge)) {
     // Still falling at the edge: the true offset lies outside the band (or the DTW was wrong).
+    e.at_search_edge = true;
     e.reason = format("misfit smallest at the edge of the searched offsets [%.3g, %.3g] s", a, b);
   } else {
     e.ok = true;
@@ -319,6 +323,7 @@ TimeOffsetEstimate refine_by_velocity(const std::vector<VelocitySample>& livo,
   e.sigma_s = c > 0.0 && std::isfinite(c) ? std::sqrt(2.0 * m.mse / (3.0 * m.samples * c)) : kInf;
   const double edge = 1e-6;
   if (e.offset_s - a < edge || b - e.offset_s < edge) {
+    e.at_search_edge = true;
     e.reason = format("velocity misfit smallest at the edge of the searched offsets [%.3g, %.3g] s",
                       a, b);
   } else if (!(e.sigma_s <= o.max_velocity_sigma_s)) {

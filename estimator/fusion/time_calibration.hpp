@@ -46,6 +46,10 @@ struct TimeCalibrationOptions {
   // wrong offset at the georeference pairs every bootstrap fix with the pose of another
   // instant (a UAV at 20 m/s: 0.5 m per 27 ms) and the alignment lays the map down there.
   double wait_for_velocity_s = 30.0;
+  // After that wait, a velocity fit with an interior minimum and a standard error up to this
+  // is taken over the speed DTW, whose error nothing measures (a flight starting at cruise:
+  // speed changes of tenths of m/s, the odometry's own speed error about as large).
+  double max_velocity_sigma_after_wait_s = 0.05;
   // Whether the velocity fit takes the IMU's own velocity changes (imu_high_pass_half_window_s).
   bool fits_imu_velocity() const { return imu_high_pass_half_window_s > 0.0; }
   void bind(ConfigSection& s);
@@ -69,6 +73,7 @@ struct TimeOffsetEstimate {
   enum class Method { speed_dtw, velocity, imu_velocity_change };
   Method method = Method::speed_dtw;
   double sigma_s = 0.0;
+  bool at_search_edge = false;  // the misfit still fell at the edge of the searched offsets
 };
 
 // For reports: "speed DTW", "velocity", "IMU velocity change".

@@ -1,5 +1,8 @@
 #include "estimator/lidar/start_motion.hpp"
 
+#include <cmath>
+#include <string>
+
 #include "estimator/lidar/registration.hpp"
 
 namespace livgo::lidar {
@@ -12,6 +15,58 @@ void StartMotionOptions::bind(ConfigSection& s) {
   s.field("coarse_voxel_m", coarse_voxel_m, "voxel of the coarse first registration, m");
   s.field("coarse_sigma_m", coarse_sigma_m, "its first-round position prior, m");
   s.field("velocity_sigma_mps", velocity_sigma_mps, "velocity sigma when set from the scans");
+  s.field("gnss_speed", gnss_speed,
+          "when the scans cannot tell: the first GNSS velocity along the forward axis");
+  s.field("forward_axis_imu", forward_axis_imu, "the platform's forward direction, IMU frame");
+  s.field("forward_sigma_deg", forward_sigma_deg,
+          "how far the motion may point off the forward axis (crab, sideslip), deg");
+  s.field("gnss_wait_s", gnss_wait_s, "how long after initialisation a GNSS velocity may decide, s");
+  s.field("gnss_tilt_fit_s", gnss_tilt_fit_s,
+          "after such a start: the gravity tilted by GNSS's velocity change against the IMU's "
+          "over this span, s (0: off)");
+}
+
+GnssStartVelocity start_velocity_from_gnss(const Eigen::Matrix3d& R_G_imu,
+                                           const Eigen::Vector3d& up_G,
+                                           const Eigen::Vector3d& gnss_velocity_enu,
+                                           const Eigen::Vector3d& odometry_velocity_G,
+                                           const StartMotionOptions& options) {
+  GnssStartVelocity out;
+  const double speed = gnss_velocity_enu.norm();
+  const double horizontal = std::hypot(gnss_velocity_enu.x(), gnss_velocity_enu.y());
+  if (!(horizontal >= options.min_speed_mps)) {
+    out.reason = "GNSS sees the start standing or moving only vertically (" +
+                 std::to_string(speed) + " m/s)";
+    return out;
+  }
+  if (odometry_velocity_G.norm() >= 0.5 * speed) {
+    out.reason = "the odometry already moves (" + std::to_string(odometry_velocity_G.norm()) +
+                 " m/s, GNSS " + std::to_string(speed) + " m/s)";
+    return out;
+  }
+  const Eigen::Vector3d up = up_G.normalized();
+  const Eigen::Vector3d forward = R_G_imu * options.forward_axis_imu.normalized();
+  const Eigen::Vector3d level = forward - forward.dot(up) * up;
+  if (level.norm() < 0.3) {  // steeper than about 73 degrees: no heading from it
+    out.reason = "the forward axis points too far up or down for a heading";
+    return out;
+  }
+  const Eigen::Vector3d along = level.normalized();
+  const Eigen::Vector3d across = up.cross(along);
+  const Eigen::Vector3d east_north_heading(gnss_velocity_enu.x() / horizontal,
+                                           gnss_velocity_enu.y() / horizontal, 0.0);
+  Eigen::Matrix3d G_basis, enu_basis;
+  G_basis << along, across, up;
+  enu_basis << east_north_heading, Eigen::Vector3d::UnitZ().cross(east_north_heading),
+      Eigen::Vector3d::UnitZ();
+  out.G_R_enu = G_basis * enu_basis.transpose();
+  out.velocity_G = out.G_R_enu * gnss_velocity_enu;
+  const double sv = options.velocity_sigma_mps;
+  const double sc = std::max(sv, horizontal * std::sin(options.forward_sigma_deg * M_PI / 180.0));
+  out.covariance = sv * sv * (along * along.transpose() + up * up.transpose()) +
+                   sc * sc * across * across.transpose();
+  out.set = true;
+  return out;
 }
 
 StartMotion register_start_scans(const std::vector<Eigen::Vector3d>& first,

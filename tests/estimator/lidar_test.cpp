@@ -388,5 +388,49 @@ TEST(StartMotion, GroundAloneMeasuresNothing) {
   EXPECT_NE(m.reason.find("weakly"), std::string::npos) << m.reason;
 }
 
+// A flight the IMU calls static (level cruise) that GNSS sees at 20 m/s north-east and
+// 0.5 m/s climbing: the velocity goes along the IMU's forward axis at the GNSS's horizontal
+// speed, whatever G's yaw is, and the turn ENU -> G maps the GNSS velocity onto it.
+TEST(StartMotion, AGnssVelocityGoesAlongTheForwardAxis) {
+  const double yaw = 1.1;  // G's heading of the IMU's x axis, unrelated to ENU's
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                            Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Eigen::Vector3d gnss(20.0 / std::sqrt(2.0), 20.0 / std::sqrt(2.0), 0.5);
+  StartMotionOptions o;
+  const GnssStartVelocity s =
+      start_velocity_from_gnss(R, Eigen::Vector3d::UnitZ(), gnss, Eigen::Vector3d::Zero(), o);
+  ASSERT_TRUE(s.set) << s.reason;
+  EXPECT_NEAR(s.velocity_G.head<2>().norm(), 20.0, 1e-9);
+  EXPECT_NEAR(s.velocity_G.z(), 0.5, 1e-9);
+  EXPECT_NEAR(std::atan2(s.velocity_G.y(), s.velocity_G.x()), yaw, 1e-9);  // pitch dropped
+  EXPECT_LT((s.G_R_enu * gnss - s.velocity_G).norm(), 1e-9);
+  EXPECT_NEAR((s.G_R_enu.transpose() * s.G_R_enu - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(s.G_R_enu.determinant(), 1.0, 1e-12);
+  // Cross-track the covariance is the speed times sin(forward_sigma_deg); along it and
+  // vertically velocity_sigma_mps.
+  const Eigen::Vector3d along(std::cos(yaw), std::sin(yaw), 0.0), across(-along.y(), along.x(), 0.0);
+  const double sc = 20.0 * std::sin(o.forward_sigma_deg * M_PI / 180.0);
+  EXPECT_NEAR(across.dot(s.covariance * across), std::max(sc * sc, 0.09), 1e-9);
+  EXPECT_NEAR(along.dot(s.covariance * along), 0.09, 1e-9);
+  EXPECT_NEAR(s.covariance(2, 2), 0.09, 1e-9);
+}
+
+TEST(StartMotion, AGnssVelocityIsNotAppliedWhereItSaysNothing) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  StartMotionOptions o;
+  // Standing (below min_speed_mps), or climbing straight up: no heading to give.
+  EXPECT_FALSE(start_velocity_from_gnss(I, up, {0.3, 0.0, 0.0}, Eigen::Vector3d::Zero(), o).set);
+  EXPECT_FALSE(start_velocity_from_gnss(I, up, {0.0, 0.1, 3.0}, Eigen::Vector3d::Zero(), o).set);
+  // The odometry already moves at about the GNSS speed (it followed an accelerating start).
+  const GnssStartVelocity moving =
+      start_velocity_from_gnss(I, up, {10.0, 0.0, 0.0}, {8.0, 0.0, 0.0}, o);
+  EXPECT_FALSE(moving.set);
+  EXPECT_NE(moving.reason.find("already moves"), std::string::npos) << moving.reason;
+  // A forward axis pointing down (a mis-set rig): no heading from it.
+  o.forward_axis_imu = -Eigen::Vector3d::UnitZ();
+  EXPECT_FALSE(start_velocity_from_gnss(I, up, {10.0, 0.0, 0.0}, Eigen::Vector3d::Zero(), o).set);
+}
+
 }  // namespace
 }  // namespace livgo::lidar

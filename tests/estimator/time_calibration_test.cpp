@@ -195,6 +195,14 @@ TEST(TimeCalibration, VelocityRefusesBadInput) {
   const TimeOffsetEstimate e = refine_time_offset_by_velocity(livo, far, 0.1, TimeCalibrationOptions{});
   EXPECT_FALSE(e.ok);
   EXPECT_NE(e.reason.find("edge"), std::string::npos) << e.reason;
+  EXPECT_TRUE(e.at_search_edge);
+  // The bootstrap then searches the whole band (the fusion's try_initialize): found there.
+  TimeCalibrationOptions wide;
+  wide.velocity_window_s = wide.max_offset_s;
+  const TimeOffsetEstimate w = refine_time_offset_by_velocity(livo, far, 0.0, wide);
+  ASSERT_TRUE(w.ok) << w.reason;
+  EXPECT_FALSE(w.at_search_edge);
+  EXPECT_NEAR(w.offset_s, 0.5, 0.005);
 }
 
 // ---- high_pass: the IMU's own velocity changes after the georeference ----

@@ -28,3 +28,17 @@ livgo_add_test(scan_pair_crosscheck_tests
   SOURCES scan_pair_crosscheck_test.cpp
   DEPS livgo_pipeline ${PCL_LIBRARIES})
 target_include_directories(scan_pair_crosscheck_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+
+# A flight that starts at cruise: a 70 s simulated UAV log, mapped from 20 s in (20 m/s, level:
+# the IMU calls it static, the scans over the ground cannot tell; lidar/start_motion.hpp).
+set(LIVGO_UAV_LOG ${CMAKE_CURRENT_BINARY_DIR}/uav_cruise_log)
+add_test(NAME simulate.uav_cruise_log
+         COMMAND livgo simulate --scenario uav --duration 70 --seed 1 --set scenario.camera=false
+                 --force -o ${LIVGO_UAV_LOG})
+set_tests_properties(simulate.uav_cruise_log PROPERTIES FIXTURES_SETUP uav_cruise_log TIMEOUT 300)
+livgo_add_test(cruise_start_tests
+  SOURCES cruise_start_test.cpp
+  DEPS livgo_pipeline livgo_eval livgo_eval_suite
+  PROPERTIES FIXTURES_REQUIRED uav_cruise_log)
+target_compile_definitions(cruise_start_tests PRIVATE LIVGO_UAV_LOG="${LIVGO_UAV_LOG}")
+add_dependencies(cruise_start_tests livgo)
