@@ -329,6 +329,15 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     bootstrap_status_ = "no LIVO frames yet";
     return false;
   }
+  // After a restart of the odometry (a moving start by GNSS) its first seconds still settle
+  // (biases, the tilt just corrected): velocity fits over them claimed a few ms and were
+  // 0.1 s off on simulated flights. Wait for a full velocity window instead.
+  const double restart_wait_s = options_.time_calibration.wait_for_velocity_s;
+  if (livo_restarted_ && diff_seconds(livo_.back().t, livo_.front().t) < restart_wait_s) {
+    bootstrap_status_ = "time calibration: waiting for " + std::to_string(restart_wait_s) +
+                        " s of odometry after its restart";
+    return false;
+  }
   // Speeds on one axis of seconds; the antenna's, so the lever arm's rotation term matches.
   const Time t0 = livo_.front().t;
   std::vector<SpeedSample> livo_speed, gnss_speed;
@@ -393,8 +402,15 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
     for (const auto& b : bootstrap_) {
       if (b.has_speed) gnss_velocity.push_back({diff_seconds(b.t_gnss, t0), b.velocity_enu});
     }
+    // Around the speed DTW's offset; after a restart of the odometry (a flight at cruise) over
+    // the whole band: there the DTW can be half a second off (speed changes of tenths of m/s
+    // against an odometry speed error about as large), and a window around it holds a local
+    // minimum of the velocity misfit (seed 2: -0.380 s at a 2.8 ms "sigma", truth 0.12 s).
+    TimeCalibrationOptions whole_band = tc;
+    whole_band.velocity_window_s = tc.max_offset_s;
     TimeOffsetEstimate by_velocity =
-        refine_time_offset(livo_velocity, gnss_velocity, offset.offset_s, tc);
+        livo_restarted_ ? refine_time_offset(livo_velocity, gnss_velocity, 0.0, whole_band)
+                        : refine_time_offset(livo_velocity, gnss_velocity, offset.offset_s, tc);
     bool timed = false;
     auto take = [&](const TimeOffsetEstimate& estimate) {
       Aligned again = align(estimate.offset_s);
@@ -412,11 +428,7 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
       return false;
     }
     if (!timed && by_velocity.at_search_edge) {
-      // The speed DTW is off by more than the window (a flight at cruise: its speed changes by
-      // tenths of m/s, the odometry's speed error is about as large): the whole band.
-      TimeCalibrationOptions wide = tc;
-      wide.velocity_window_s = tc.max_offset_s;
-      by_velocity = refine_time_offset(livo_velocity, gnss_velocity, 0.0, wide);
+      by_velocity = refine_time_offset(livo_velocity, gnss_velocity, 0.0, whole_band);
     }
     if (!timed && by_velocity.samples >= 3 && !by_velocity.at_search_edge &&
         by_velocity.sigma_s <= tc.max_velocity_sigma_after_wait_s) {

@@ -288,7 +288,10 @@ class GnssFusion {
   std::optional<Eigen::Vector3d> bootstrap_velocity_enu(Time t_gnss) const;
   // The odometry restarted at another velocity: the frames recorded so far would pair the
   // GNSS speeds with a motion that was not the rig's.
-  void forget_livo_history() { livo_.clear(); }
+  void forget_livo_history() {
+    livo_.clear();
+    livo_restarted_ = true;
+  }
   // Straight-line fits over the LIVO frames recorded since the last forget_livo_history()
   // and the bootstrap's Doppler velocities in the same span (the clocks' offset, a tenth of a
   // second, does not move a slope): what the IMU propagation made of the motion against what
@@ -405,6 +408,7 @@ class GnssFusion {
   std::optional<geo::EnuFrame> enu_;
   std::deque<BootstrapEpoch> bootstrap_;
   std::deque<LivoSample> livo_;
+  bool livo_restarted_ = false;  // forget_livo_history() was called
   std::optional<Time> last_attempt_;
   std::string bootstrap_status_ = "waiting for GNSS epochs";
   int bootstrap_epochs_ = 0;

@@ -72,9 +72,9 @@ TEST(CruiseStart, TheGnssVelocityStartsAFlightAtCruise) {
   ASSERT_TRUE(run.summary.georeferenced) << run.summary.gnss_status;
   std::cout << "UAV from cruise: ENU 3D RMSE " << run.enu_rmse_m << " m, time offset "
             << run.time_offset_s << " s (truth " << truth.gnss_time_offset_s << ")\n";
-  // Measured 0.50 m (most of it the first two seconds, before the tilt is known) and 0.146 s.
+  // Measured 0.52 m (most of it the first two seconds, before the tilt is known) and 0.120 s.
   EXPECT_LT(run.enu_rmse_m, 1.0);
-  EXPECT_NEAR(run.time_offset_s, truth.gnss_time_offset_s, 0.05);
+  EXPECT_NEAR(run.time_offset_s, truth.gnss_time_offset_s, 0.02);
 
   // Without it the odometry starts at 0 m/s and the speeds never match the GNSS's.
   const CruiseRun standing = map_from_cruise(false, "standing");
