@@ -333,17 +333,23 @@ TEST(MapPipeline, BootstrapWaitsForTheVelocityFitBeforeTheSpeedDtwAlone) {
   const auto timed = nlohmann::json::parse(std::ifstream(timed_out / "georef.json"));
   EXPECT_EQ(timed["time_offset_method"].get<std::string>(), "IMU velocity change");
 
-  options.estimator.gnss.time_calibration.max_velocity_sigma_s = 1e-9;  // never good enough
+  // Never good enough before the wait ends; after it, a looser velocity fit is taken over the
+  // speed DTW (max_velocity_sigma_after_wait_s), and with that too at nothing the DTW alone.
+  options.estimator.gnss.time_calibration.max_velocity_sigma_s = 1e-9;
   options.estimator.gnss.time_calibration.wait_for_velocity_s = 3.0;
-  const fs::path waited_out = scratch("gnss_waited");
-  const auto summary = map_campus_log(options, waited_out);
-  ASSERT_TRUE(summary.georeferenced) << summary.gnss_status;
-  const auto waited = nlohmann::json::parse(std::ifstream(waited_out / "georef.json"));
-  EXPECT_EQ(waited["time_offset_method"].get<std::string>(), "speed DTW");
-  const double delay = waited["initialized_at_livo_gpst_s"].get<double>() -
-                       timed["initialized_at_livo_gpst_s"].get<double>();
-  EXPECT_GT(delay, 3.0 - 0.2) << "georeferenced without waiting";
-  EXPECT_LT(delay, 3.0 + 2.5) << "waited past the next attempt (init_retry_s) after the limit";
+  for (const bool loose_after_wait : {true, false}) {
+    if (!loose_after_wait) options.estimator.gnss.time_calibration.max_velocity_sigma_after_wait_s = 1e-9;
+    const fs::path waited_out = scratch(loose_after_wait ? "gnss_waited_loose" : "gnss_waited");
+    const auto summary = map_campus_log(options, waited_out);
+    ASSERT_TRUE(summary.georeferenced) << summary.gnss_status;
+    const auto waited = nlohmann::json::parse(std::ifstream(waited_out / "georef.json"));
+    EXPECT_EQ(waited["time_offset_method"].get<std::string>(),
+              loose_after_wait ? "IMU velocity change" : "speed DTW");
+    const double delay = waited["initialized_at_livo_gpst_s"].get<double>() -
+                         timed["initialized_at_livo_gpst_s"].get<double>();
+    EXPECT_GT(delay, 3.0 - 0.2) << "georeferenced without waiting";
+    EXPECT_LT(delay, 3.0 + 2.5) << "waited past the next attempt (init_retry_s) after the limit";
+  }
 }
 
 // A GNSS clock 0.6 s ahead of the recorder: each epoch reaches the estimator 0.6 s after its
