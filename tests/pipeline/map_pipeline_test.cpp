@@ -323,7 +323,8 @@ TEST(MapPipeline, LeverArmFromTheDopplerIsReported) {
 }
 
 // Without a velocity fit of the time offset the bootstrap waits wait_for_velocity_s after the
-// first speed DTW, then georeferences on the speed DTW alone (and says so in georef.json).
+// first speed DTW, then georeferences on a looser velocity fit, or on the speed DTW alone (and
+// says which in georef.json).
 TEST(MapPipeline, BootstrapWaitsForTheVelocityFitBeforeTheSpeedDtwAlone) {
   LIVGO_REQUIRE_LIO_LOG();
   auto options = options_for(test::lio_log_dir());
