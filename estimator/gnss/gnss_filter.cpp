@@ -413,6 +413,7 @@ struct GnssFilter::Candidate {
   const SppSatellite* spp = nullptr;
   ClockSystem clock = ClockSystem::gps;
   const GnssObservation* primary = nullptr;  // the signal of the code (its Doppler, phase)
+  const GnssObservation* doppler_second = nullptr;  // iono-free Doppler with it (spp option)
   SatelliteAtTransmission satellite;
   rtk::AzEl look;
   AtmosphereDelays atmosphere;       // at the predicted position
@@ -424,6 +425,7 @@ GnssFilter::GnssFilter(const rtk::Navigation& navigation, SppOptions spp,
                        GnssFilterOptions options)
     : navigation_(navigation),
       spp_options_(std::move(spp)),
+      second_signals_(parse_signals(spp_options_.second_signals, "spp.second_signals")),
       options_(std::move(options)),
       gate_thresholds_(options_.gate.probability),
       slips_(options_.cycle_slip) {}
@@ -526,8 +528,14 @@ std::vector<GnssFilter::Candidate> GnssFilter::candidates(const GnssEpoch& epoch
     Candidate c;
     c.report = index;
     c.spp = &s;
+    std::vector<const GnssObservation*> of_satellite;
     for (const GnssObservation& o : epoch.observations) {
-      if (o.sat == s.sat && o.code == s.code.code) c.primary = &o;
+      if (o.sat != s.sat) continue;
+      of_satellite.push_back(&o);
+      if (o.code == s.code.code) c.primary = &o;
+    }
+    if (c.primary && spp_options_.doppler_iono_free) {
+      c.doppler_second = pick_signal(of_satellite, second_signals_, spp_options_, c.primary);
     }
     const std::optional<ClockSystem> clock = clock_system_of(s.sat.system);
     std::optional<SatelliteAtTransmission> satellite;
@@ -665,7 +673,8 @@ void GnssFilter::update_doppler(std::vector<Candidate>& list, const SppSolution&
     const double variance =
         measurement_variance(spp_options_.noise, Observable::doppler, c.spp->sat.system,
                              c.look.elevation_rad, c.primary->cn0_dbhz);
-    const std::optional<DopplerTerm> term = make_doppler_term(*c.primary, c.satellite, variance);
+    const std::optional<DopplerTerm> term =
+        make_doppler_term(*c.primary, c.satellite, variance, c.doppler_second);
     if (!term) {
       report.outcome[type] = Outcome::none;
       continue;

@@ -224,6 +224,7 @@ class GnssFilter {
 
   const rtk::Navigation& navigation_;
   SppOptions spp_options_;
+  std::vector<SignalId> second_signals_;  // spp_options_.second_signals, parsed
   GnssFilterOptions options_;
   ChiSquareThresholds gate_thresholds_;
   CycleSlipDetector slips_;

@@ -38,6 +38,7 @@ struct Candidate {
   SatelliteAtTransmission satellite;
   ClockSystem clock = ClockSystem::gps;
   const GnssObservation* primary = nullptr;  // its Doppler feeds the velocity fit
+  const GnssObservation* doppler_second = nullptr;  // with it, iono-free (doppler_iono_free)
 };
 
 struct Context {
@@ -253,7 +254,8 @@ std::vector<Row> doppler_rows(const std::vector<Candidate>& candidates,
     const double variance =
         measurement_variance(ctx.options.noise, Observable::doppler, c.code.sat.system,
                              look.elevation_rad, c.primary->cn0_dbhz);
-    const std::optional<DopplerTerm> term = make_doppler_term(*c.primary, c.satellite, variance);
+    const std::optional<DopplerTerm> term =
+        make_doppler_term(*c.primary, c.satellite, variance, c.doppler_second);
     if (!term) continue;
     const DopplerLinearization lin = linearize_doppler(*term, position, velocity, drift);
     Row row;
@@ -350,6 +352,8 @@ void SppOptions::bind(ConfigSection& s) {
   s.field("signals", signals, "code signals in order of preference, e.g. G1C");
   s.field("iono_free", iono_free, "iono-free combination where a second signal exists");
   s.field("second_signals", second_signals, "second signal of the iono-free pair, by preference");
+  s.field("doppler_iono_free", doppler_iono_free,
+          "velocity from the iono-free Doppler of the code signal and a second signal");
   s.field("min_pseudorange_m", min_pseudorange_m, "shorter pseudoranges are not used, m");
   s.field("max_pseudorange_m", max_pseudorange_m, "longer pseudoranges are not used, m");
   s.section("mask", mask);
@@ -536,7 +540,12 @@ SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
       }
     }
     if (report.exclusion == Exclusion::none) {
-      candidates.push_back(Candidate{solution.satellites.size(), *code, *satellite, *clock, first});
+      const GnssObservation* doppler_second =
+          options.doppler_iono_free
+              ? (second ? second : pick_signal(observations, second_signals, options, first))
+              : nullptr;
+      candidates.push_back(
+          Candidate{solution.satellites.size(), *code, *satellite, *clock, first, doppler_second});
     }
     solution.satellites.push_back(report);
   }

@@ -34,6 +34,14 @@ struct SppOptions {
   bool iono_free = false;
   std::vector<std::string> second_signals{"G2W", "G2L", "G2X", "G5Q", "G5X", "R2C", "R2P", "E5Q",
                                           "E5X", "E7Q", "E7X", "C7I", "C6I", "J2L", "J5Q"};
+  // The velocity from the iono-free combination of the code signal's Doppler and that of the
+  // first of second_signals with one (make_doppler_term): a single carrier's Doppler carries
+  // the ionosphere's rate of change (mm/s per satellite for minutes). Independent of iono_free
+  // (the codes); also the GNSS-only filter's Doppler rows. Off: on the simulator's four logs
+  // it takes the mean velocity error from 1.5-3.8 mm/s north to within 0.4 mm/s but triples the
+  // per-epoch noise (north RMS 5.6-9.3 -> 17-24 mm/s, up 15-29 -> 47-87 mm/s); the fusion's
+  // Doppler rows, which the odometry averages, take it (gnss.doppler_iono_free).
+  bool doppler_iono_free = false;
   // Pseudoranges outside this window are not GNSS ranges (RTKLIB reads Septentrio's "X1"
   // channel-number column of RINEX 3 as a C1X code of a few metres).
   double min_pseudorange_m = 1.0e7;

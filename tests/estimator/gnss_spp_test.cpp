@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <map>
 #include <random>
 
 #include "core/config.hpp"
@@ -187,6 +188,34 @@ TEST(GnssSpp, IonoFreeCombination) {
   const SppSolution solution = solve_spp(epoch, *s.nav, options);
   expect_exact(solution, s);
   for (const SppSatellite& sat : solution.satellites) EXPECT_TRUE(sat.code.iono_free);
+}
+
+// Each satellite's Doppler carries an ionosphere rate (+-5 mm/s on L1, scaled by (f_L1/f)^2 on
+// the other bands, as a carrier's phase does): the one-signal velocity is off by millimetres per
+// second, the iono-free one (spp.doppler_iono_free) recovers the truth.
+TEST(GnssSpp, IonoFreeDopplerRemovesTheIonosphereRate) {
+  const Scene s;
+  GnssEpoch epoch = synthesize(s, 15.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> rate(-0.005, 0.005);
+  std::map<SatelliteId, double> l1_rate;
+  constexpr double kL1 = 1575.42e6;
+  for (GnssObservation& o : epoch.observations) {
+    if (!l1_rate.count(o.sat)) l1_rate[o.sat] = rate(rng);
+    const double r = l1_rate[o.sat] * (kL1 / o.frequency_hz) * (kL1 / o.frequency_hz);
+    o.doppler_hz -= r / o.wavelength_m();  // range rate = -lambda D
+  }
+  SppOptions single;
+  const SppSolution one = solve_spp(epoch, *s.nav, single);
+  SppOptions both;
+  both.doppler_iono_free = true;
+  const SppSolution two = solve_spp(epoch, *s.nav, both);
+  ASSERT_TRUE(one.has_velocity && two.has_velocity);
+  EXPECT_GT((one.velocity_ecef - s.velocity).norm(), 1e-3);
+  EXPECT_LT((two.velocity_ecef - s.velocity).norm(), 1e-4);
+  // The filter's Doppler rows take the same switch (gnss_filter.cpp); its positions are
+  // unaffected here, the codes carry no error.
+  EXPECT_LT((two.position_ecef - s.receiver).norm(), 1e-3);
 }
 
 TEST(GnssSpp, SingleSystemAndTooFewSatellites) {
