@@ -672,7 +672,8 @@ void Estimator::check_gnss_start_tilt() {
   // What the platform did (GNSS, turned into G) minus what the propagation made of it: the
   // gravity's error, whose horizontal part is the start's tilt (the vertical the LiDAR holds).
   const Eigen::Vector3d up = -state_.gravity.normalized();
-  Eigen::Vector3d correction = start_G_R_enu_ * rates->gnss_acceleration_enu - rates->imu_gain_rate_G;
+  Eigen::Vector3d correction =
+      start_G_R_enu_ * rates->gnss_acceleration_enu - rates->imu_gain_rate_G;
   correction -= correction.dot(up) * up;
   const double g = state_.gravity.norm();
   // G re-levelled about the current position: the attitude turns by what takes the corrected
@@ -689,7 +690,8 @@ void Estimator::check_gnss_start_tilt() {
   msg.precision(3);
   msg << "start tilt from GNSS at " << state_.t.to_iso_gpst() << ": gravity turned by "
       << 1e3 * std::atan2(correction.norm(), g) << " mrad (velocity change by GNSS against the "
-      << "IMU's over " << rates->span_s << " s, " << rates->gnss_samples << " epochs); velocity set again, map restarted";
+      << "IMU's over " << rates->span_s << " s, " << rates->gnss_samples
+      << " epochs); velocity set again, map restarted";
   events_.push_back(msg.str());
 }
 

@@ -301,7 +301,7 @@ class GnssFusion {
   struct BootstrapRates {
     Eigen::Vector3d gnss_acceleration_enu = Eigen::Vector3d::Zero();
     Eigen::Vector3d gnss_velocity_enu = Eigen::Vector3d::Zero();  // the fit at the newest epoch
-    Eigen::Vector3d imu_gain_rate_G = Eigen::Vector3d::Zero();    // of LivoSample::imu_velocity_gain
+    Eigen::Vector3d imu_gain_rate_G = Eigen::Vector3d::Zero();  // LivoSample::imu_velocity_gain's
     double span_s = 0.0;
     int gnss_samples = 0;
   };

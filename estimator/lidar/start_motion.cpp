@@ -17,10 +17,13 @@ void StartMotionOptions::bind(ConfigSection& s) {
   s.field("velocity_sigma_mps", velocity_sigma_mps, "velocity sigma when set from the scans");
   s.field("gnss_speed", gnss_speed,
           "when the scans cannot tell: the first GNSS velocity along the forward axis");
+  s.field("gnss_min_speed_mps", gnss_min_speed_mps,
+          "only when the GNSS horizontal speed is above this, m/s");
   s.field("forward_axis_imu", forward_axis_imu, "the platform's forward direction, IMU frame");
   s.field("forward_sigma_deg", forward_sigma_deg,
           "how far the motion may point off the forward axis (crab, sideslip), deg");
-  s.field("gnss_wait_s", gnss_wait_s, "how long after initialisation a GNSS velocity may decide, s");
+  s.field("gnss_wait_s", gnss_wait_s,
+          "how long after initialisation a GNSS velocity may decide, s");
   s.field("gnss_tilt_fit_s", gnss_tilt_fit_s,
           "after such a start: the gravity tilted by GNSS's velocity change against the IMU's "
           "over this span, s (0: off)");
@@ -34,9 +37,10 @@ GnssStartVelocity start_velocity_from_gnss(const Eigen::Matrix3d& R_G_imu,
   GnssStartVelocity out;
   const double speed = gnss_velocity_enu.norm();
   const double horizontal = std::hypot(gnss_velocity_enu.x(), gnss_velocity_enu.y());
-  if (!(horizontal >= options.min_speed_mps)) {
-    out.reason = "GNSS sees the start standing or moving only vertically (" +
-                 std::to_string(speed) + " m/s)";
+  if (!(horizontal >= options.gnss_min_speed_mps)) {
+    out.reason = "GNSS sees the start slower than start_motion.gnss_min_speed_mps (" +
+                 std::to_string(horizontal) + " m/s horizontally, " + std::to_string(speed) +
+                 " m/s in all)";
     return out;
   }
   if (odometry_velocity_G.norm() >= 0.5 * speed) {

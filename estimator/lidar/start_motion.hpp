@@ -35,6 +35,10 @@ struct StartMotionOptions {
   // forward axis (a fixed wing's nose, a car's bonnet), the map restarts. Cross-track the
   // velocity is uncertain by the speed times sin(forward_sigma_deg) (crab in wind, sideslip).
   bool gnss_speed = true;
+  // Only above this GNSS speed, m/s: slower starts the odometry catches up with by itself (the
+  // suite's flight accelerates from rest, 0.24 m/s at the first GNSS epoch), and a standing
+  // receiver's Doppler noise must not restart the map.
+  double gnss_min_speed_mps = 2.0;
   Eigen::Vector3d forward_axis_imu = Eigen::Vector3d::UnitX();
   double forward_sigma_deg = 1.0;
   // The decision waits at most this long after the IMU initialisation for a GNSS velocity, s.
@@ -51,7 +55,8 @@ struct StartMotionOptions {
 // The start velocity from a GNSS velocity when the scans could not measure it (see
 // StartMotionOptions::gnss_speed). `R_G_imu`: the IMU's attitude; `up_G`: unit, against
 // gravity; `gnss_velocity_enu`: the Doppler velocity (ENU, m/s); `odometry_velocity_G`: what
-// the filter has now. Not `set` (with the reason) when GNSS says standing, when the odometry
+// the filter has now. Not `set` (with the reason) when GNSS says standing or slower than
+// gnss_min_speed_mps, when the odometry
 // already moves at about the GNSS speed, or when the forward axis points up or down.
 struct GnssStartVelocity {
   bool set = false;

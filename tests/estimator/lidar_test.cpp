@@ -408,7 +408,8 @@ TEST(StartMotion, AGnssVelocityGoesAlongTheForwardAxis) {
   EXPECT_NEAR(s.G_R_enu.determinant(), 1.0, 1e-12);
   // Cross-track the covariance is the speed times sin(forward_sigma_deg); along it and
   // vertically velocity_sigma_mps.
-  const Eigen::Vector3d along(std::cos(yaw), std::sin(yaw), 0.0), across(-along.y(), along.x(), 0.0);
+  const Eigen::Vector3d along(std::cos(yaw), std::sin(yaw), 0.0);
+  const Eigen::Vector3d across(-along.y(), along.x(), 0.0);
   const double sc = 20.0 * std::sin(o.forward_sigma_deg * M_PI / 180.0);
   EXPECT_NEAR(across.dot(s.covariance * across), std::max(sc * sc, 0.09), 1e-9);
   EXPECT_NEAR(along.dot(s.covariance * along), 0.09, 1e-9);
@@ -419,8 +420,10 @@ TEST(StartMotion, AGnssVelocityIsNotAppliedWhereItSaysNothing) {
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   StartMotionOptions o;
-  // Standing (below min_speed_mps), or climbing straight up: no heading to give.
+  // Standing or slow (below gnss_min_speed_mps: the odometry catches up with that itself),
+  // or climbing straight up: no heading to give.
   EXPECT_FALSE(start_velocity_from_gnss(I, up, {0.3, 0.0, 0.0}, Eigen::Vector3d::Zero(), o).set);
+  EXPECT_FALSE(start_velocity_from_gnss(I, up, {1.5, 0.0, 0.0}, Eigen::Vector3d::Zero(), o).set);
   EXPECT_FALSE(start_velocity_from_gnss(I, up, {0.0, 0.1, 3.0}, Eigen::Vector3d::Zero(), o).set);
   // The odometry already moves at about the GNSS speed (it followed an accelerating start).
   const GnssStartVelocity moving =

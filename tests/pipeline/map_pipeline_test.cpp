@@ -339,7 +339,8 @@ TEST(MapPipeline, BootstrapWaitsForTheVelocityFitBeforeTheSpeedDtwAlone) {
   options.estimator.gnss.time_calibration.max_velocity_sigma_s = 1e-9;
   options.estimator.gnss.time_calibration.wait_for_velocity_s = 3.0;
   for (const bool loose_after_wait : {true, false}) {
-    if (!loose_after_wait) options.estimator.gnss.time_calibration.max_velocity_sigma_after_wait_s = 1e-9;
+    auto& tc = options.estimator.gnss.time_calibration;
+    if (!loose_after_wait) tc.max_velocity_sigma_after_wait_s = 1e-9;
     const fs::path waited_out = scratch(loose_after_wait ? "gnss_waited_loose" : "gnss_waited");
     const auto summary = map_campus_log(options, waited_out);
     ASSERT_TRUE(summary.georeferenced) << summary.gnss_status;
