@@ -19,10 +19,11 @@ smoother:
 # cost accuracy, in the shape and the absolute alike, ENU / ATE m with -> without: seed 1
 # 0.287 / 0.124 -> 0.219 / 0.073 (LIO alone 0.112); the session before 0.311 / 0.112 ->
 # 0.280 / 0.081, seed 2 0.274 / 0.074 -> 0.255 / 0.069. A car's odometry holds its velocity on
-# a street, so the rows add little; what they add wrong may be the Doppler velocities' steady
-# 1.5-3.8 mm/s north on the simulated logs, half of it BeiDou's (README "GNSS fusion"), not
-# resolved. Not for the other platforms as they stand: the handheld campus walk went 0.325 /
-# 0.034 -> 0.338 / 0.092 without them (open 0.156 / 0.103 -> 0.142 / 0.100, UAV 0.324 / 0.195
-# -> 0.320 / 0.176).
+# a street, so the rows add little. What they add wrong is not found: not the Doppler
+# velocities' steady 1.5-3.8 mm/s north (the iono-free rows, gnss.doppler_iono_free, remove it:
+# 0.266 / 0.102 with them, still behind), nor the conditioning on the first fix or E_R_G's yaw
+# (README "GNSS fusion"). Not for the other platforms as they stand: the handheld campus walk
+# went 0.325 / 0.034 -> 0.338 / 0.092 without them (open 0.156 / 0.103 -> 0.142 / 0.100, UAV
+# 0.324 / 0.195 -> 0.320 / 0.176).
 gnss:
   use_doppler: false

@@ -283,9 +283,8 @@ std::optional<Eigen::Vector3d> GnssFusion::bootstrap_velocity_enu(Time t_gnss) c
 
 namespace {
 // Least-squares line y = a + b (t - t_end) through (t, y): returns {a, b}.
-template <typename Sample>
-std::pair<Eigen::Vector3d, Eigen::Vector3d> fit_line(const std::vector<Sample>& samples,
-                                                     double t_end) {
+std::pair<Eigen::Vector3d, Eigen::Vector3d> fit_line(
+    const std::vector<std::pair<double, Eigen::Vector3d>>& samples, double t_end) {
   double st = 0, stt = 0;
   Eigen::Vector3d sy = Eigen::Vector3d::Zero(), sty = Eigen::Vector3d::Zero();
   for (const auto& [t, y] : samples) {
@@ -427,7 +426,7 @@ bool GnssFusion::try_initialize(const Eigen::Vector3d& gravity_G, Time now_gnss)
                           "offset by the velocity (" + by_velocity.reason + ")";
       return false;
     }
-    if (!timed && by_velocity.at_search_edge) {
+    if (!timed && by_velocity.at_search_edge && !livo_restarted_) {  // else searched already
       by_velocity = refine_time_offset(livo_velocity, gnss_velocity, 0.0, whole_band);
     }
     if (!timed && by_velocity.samples >= 3 && !by_velocity.at_search_edge &&
@@ -801,11 +800,8 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
       continue;
     }
     const GnssObservation* primary = nullptr;
-    std::vector<const GnssObservation*> of_satellite;
     for (const GnssObservation& o : epoch.observations) {
-      if (o.sat != s.sat) continue;
-      of_satellite.push_back(&o);
-      if (o.code == s.code.code) primary = &o;
+      if (o.sat == s.sat && o.code == s.code.code) primary = &o;
     }
     const std::optional<ClockSystem> clock = clock_system_of(s.sat.system);
     if (!primary || !clock || !clock_initialized_[static_cast<size_t>(*clock)]) {
@@ -858,7 +854,7 @@ GnssEpochReport GnssFusion::update(const GnssEpoch& epoch, const Eigen::Vector3d
       } else if (auto term = gnss::make_doppler_term(
                      *primary, *satellite, variance,
                      options_.doppler_iono_free
-                         ? gnss::pick_signal(of_satellite, second_signals_, options_.spp, primary)
+                         ? gnss::second_signal(epoch, *primary, second_signals_, options_.spp)
                          : nullptr)) {
         GnssRow row;
         row.type = RowType::doppler;

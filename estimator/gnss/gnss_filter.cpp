@@ -528,14 +528,11 @@ std::vector<GnssFilter::Candidate> GnssFilter::candidates(const GnssEpoch& epoch
     Candidate c;
     c.report = index;
     c.spp = &s;
-    std::vector<const GnssObservation*> of_satellite;
     for (const GnssObservation& o : epoch.observations) {
-      if (o.sat != s.sat) continue;
-      of_satellite.push_back(&o);
-      if (o.code == s.code.code) c.primary = &o;
+      if (o.sat == s.sat && o.code == s.code.code) c.primary = &o;
     }
     if (c.primary && spp_options_.doppler_iono_free) {
-      c.doppler_second = pick_signal(of_satellite, second_signals_, spp_options_, c.primary);
+      c.doppler_second = second_signal(epoch, *c.primary, second_signals_, spp_options_);
     }
     const std::optional<ClockSystem> clock = clock_system_of(s.sat.system);
     std::optional<SatelliteAtTransmission> satellite;

@@ -345,6 +345,16 @@ const GnssObservation* pick_signal(const std::vector<const GnssObservation*>& ob
   return nullptr;
 }
 
+const GnssObservation* second_signal(const GnssEpoch& epoch, const GnssObservation& primary,
+                                     const std::vector<SignalId>& priority,
+                                     const SppOptions& options) {
+  std::vector<const GnssObservation*> of_satellite;
+  for (const GnssObservation& o : epoch.observations) {
+    if (o.sat == primary.sat) of_satellite.push_back(&o);
+  }
+  return pick_signal(of_satellite, priority, options, &primary);
+}
+
 // ---- options and names ----
 
 void SppOptions::bind(ConfigSection& s) {
@@ -515,11 +525,13 @@ SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
     report.sat = sat;
     const std::optional<ClockSystem> clock = clock_system_of(sat.system);
     const GnssObservation* first = pick_signal(observations, primary_signals, options);
-    const GnssObservation* second = first && options.iono_free
-                                        ? pick_signal(observations, second_signals, options, first)
-                                        : nullptr;
+    // The iono-free pair's second signal, for the code (iono_free) and the Doppler.
+    const GnssObservation* second =
+        first && (options.iono_free || options.doppler_iono_free)
+            ? pick_signal(observations, second_signals, options, first)
+            : nullptr;
     std::optional<CodeMeasurement> code;
-    if (first) code = second ? iono_free_code(*first, *second, navigation) : std::nullopt;
+    if (first && options.iono_free && second) code = iono_free_code(*first, *second, navigation);
     if (first && !code) code = code_measurement(*first, navigation);
     std::optional<SatelliteAtTransmission> satellite;
     if (!clock || !system_enabled(options.systems, sat.system)) {
@@ -540,12 +552,8 @@ SppSolution solve_spp(const GnssEpoch& epoch, const rtk::Navigation& navigation,
       }
     }
     if (report.exclusion == Exclusion::none) {
-      const GnssObservation* doppler_second =
-          options.doppler_iono_free
-              ? (second ? second : pick_signal(observations, second_signals, options, first))
-              : nullptr;
-      candidates.push_back(
-          Candidate{solution.satellites.size(), *code, *satellite, *clock, first, doppler_second});
+      candidates.push_back(Candidate{solution.satellites.size(), *code, *satellite, *clock, first,
+                                     options.doppler_iono_free ? second : nullptr});
     }
     solution.satellites.push_back(report);
   }

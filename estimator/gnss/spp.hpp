@@ -163,6 +163,11 @@ std::vector<SignalId> parse_signals(const std::vector<std::string>& list, const 
 const GnssObservation* pick_signal(const std::vector<const GnssObservation*>& observations,
                                    const std::vector<SignalId>& priority, const SppOptions& options,
                                    const GnssObservation* skip = nullptr);
+// pick_signal over the observations of `primary`'s satellite in `epoch`, `primary` skipped:
+// the second signal of its iono-free pair (the Doppler's, where the code's was not needed).
+const GnssObservation* second_signal(const GnssEpoch& epoch, const GnssObservation& primary,
+                                     const std::vector<SignalId>& priority,
+                                     const SppOptions& options);
 
 // The pseudorange term SPP and the filters stack: `atmosphere`'s delays with the ionosphere of
 // ionosphere_correction (Klobuchar's, combined with a levelled estimate where the code has
