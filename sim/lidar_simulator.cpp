@@ -1,5 +1,7 @@
 #include "sim/lidar_simulator.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -23,6 +25,17 @@ void LidarSimOptions::bind(ConfigSection& s) {
   s.field("max_range_m", max_range_m);
   s.field("range_noise_m", range_noise_m);
   s.field("enable_noise", enable_noise);
+}
+
+double ScanGeometry::weakest_share() const {
+  if (returns <= 0) return 0.0;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(normal_moment);
+  return std::max(0.0, eig.eigenvalues()(0)) / static_cast<double>(returns);
+}
+
+Eigen::Vector3d ScanGeometry::weakest_direction() const {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(normal_moment);
+  return eig.eigenvectors().col(0);
 }
 
 LidarSimulator::LidarSimulator(const LidarSimOptions& options, std::uint64_t seed)
@@ -67,7 +80,8 @@ Eigen::Vector3d LidarSimulator::direction(long long i, int* line) const {
 }
 
 LidarScan LidarSimulator::scan(double t0, Time start_time_of_t0, const PoseAt& pose_W_L,
-                               const World& world) {
+                               const World& world, ScanGeometry* geometry) {
+  if (geometry) *geometry = ScanGeometry{};
   const int n = points_per_scan();
   const double T = period();
   // Poses on a 1 ms grid, interpolated per point: exact trajectories are too slow to evaluate
@@ -112,6 +126,10 @@ LidarScan LidarSimulator::scan(double t0, Time start_time_of_t0, const PoseAt& p
     point.time_offset = static_cast<float>(offset);
     point.ring = static_cast<std::uint16_t>(line);
     scan.points.push_back(point);
+    if (geometry) {
+      geometry->normal_moment += hit.normal * hit.normal.transpose();
+      ++geometry->returns;
+    }
   }
   fired_ += n;
   return scan;

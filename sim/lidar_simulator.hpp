@@ -37,6 +37,18 @@ struct LidarSimOptions {
   void bind(ConfigSection& s);
 };
 
+// What a scan's surfaces constrain, from the true normals of its returns (world frame): the
+// point-to-plane information of an ideal scan is sum(n n^T) / range_noise^2, so the smallest
+// eigenvalue of sum(n n^T) over the return count is the share of returns that pin the weakest
+// translation direction. About 0 in a plain corridor (along its axis), over flat ground (x, y)
+// or beside a single wall (along it); 0.05-0.3 among buildings.
+struct ScanGeometry {
+  Eigen::Matrix3d normal_moment = Eigen::Matrix3d::Zero();
+  long long returns = 0;
+  double weakest_share() const;              // 0 without returns
+  Eigen::Vector3d weakest_direction() const;  // unit, world frame
+};
+
 class LidarSimulator {
  public:
   // Pose of the LiDAR frame in the world at a time (seconds since the scenario start).
@@ -49,7 +61,9 @@ class LidarSimulator {
 
   // The scan fired over [t0, t0 + period()). scan.start is start_time_of_t0 (the caller's
   // clock for t0); offsets are seconds after it.
-  LidarScan scan(double t0, Time start_time_of_t0, const PoseAt& pose_W_L, const World& world);
+  // `geometry`, when given, receives the scan's ScanGeometry.
+  LidarScan scan(double t0, Time start_time_of_t0, const PoseAt& pose_W_L, const World& world,
+                 ScanGeometry* geometry = nullptr);
 
  private:
   // Unit direction (LiDAR frame) and line id of point i of the scan starting at t0.

@@ -43,6 +43,8 @@ void ScenarioOptions::bind(ConfigSection& s) {
   s.field("illumination", illumination, "[start_s, end_s, level] triples");
   s.field("jpeg_quality", jpeg_quality);
   s.field("groundtruth_rate_hz", groundtruth_rate_hz);
+  s.field("weak_geometry_share", weak_geometry_share,
+          "timeline lidar_degenerate below this share of returns pinning the weakest direction");
 }
 
 void ExtrinsicsOptions::bind(ConfigSection& s) {
@@ -321,6 +323,9 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
                     "t_gpst_s,gyro_bias_x,gyro_bias_y,gyro_bias_z,accel_bias_x,accel_bias_y,"
                     "accel_bias_z");
   CsvFile camera_truth(out.file("truth_camera.csv"), "t_gpst_s,exposure_ms,illumination");
+  // Per scan, what its surfaces constrain (ScanGeometry): the timeline's weak-geometry flag.
+  CsvFile lidar_geometry_truth(out.file("truth_lidar_geometry.csv"),
+                               "t_gpst_s,returns,weakest_share,weakest_x,weakest_y,weakest_z");
   CsvFile clock_truth(out.file("truth_gnss_clock.csv"),
                       "t_gpst_s,receiver_clock_bias_s,receiver_clock_drift_sps,satellites,nlos");
   // Which satellites were NLOS, so that rejection can be scored per satellite.
@@ -350,9 +355,15 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
 
     if (sc.lidar && next_scan + lidar.period() <= t + 1e-9) {
       const double t0 = next_scan;
+      ScanGeometry geometry;
       const LidarScan scan = lidar.scan(
           t0, clocks.gpst(t0), [&](double tau) { return body_pose(trajectory->at(tau)) * I_T_L; },
-          scene.world);
+          scene.world, &geometry);
+      const Eigen::Vector3d weakest = geometry.weakest_direction();
+      lidar_geometry_truth.row({seconds(clocks.gpst(t0)), double(geometry.returns),
+                                geometry.weakest_share(), weakest.x(), weakest.y(), weakest.z()});
+      timeline.sample("lidar_degenerate", t0,
+                      geometry.weakest_share() < sc.weak_geometry_share);
       if (o.lidar.pattern == LidarPattern::spinning)
         bag.write_pointcloud2(rig.topics.lidar, scan, clocks.bag_unix_ns(t0));
       else
@@ -428,7 +439,6 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
       timeline.sample("corridor", t, corridor);
       timeline.sample("street_canyon", t, canyon);
       timeline.sample("tree_cover", t, trees);
-      timeline.sample("lidar_degenerate", t, corridor || sc.world == "open");
       timeline.sample("textureless", t, corridor);
       timeline.sample("dark", t, light < 0.3);
       timeline.sample("illumination_change", t, light < 0.97 && light >= 0.3);
@@ -444,6 +454,7 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
     throw Error(out.file("groundtruth.tum") + ": write failed");
   imu_truth.close();
   camera_truth.close();
+  lidar_geometry_truth.close();
   clock_truth.close();
   nlos_truth.close();
   bag.close();

@@ -33,6 +33,11 @@ struct ScenarioOptions {
   std::vector<double> illumination;
   int jpeg_quality = 85;
   double groundtruth_rate_hz = 100.0;
+  // The timeline's lidar_degenerate: scans whose weakest translation direction is pinned by
+  // less than this share of their returns (ScanGeometry, from the true surface normals). On
+  // the campus walk degenerate scans (corridor, beside one facade) read 0-0.003 and scans
+  // among buildings or trees 0.01-0.25; ground only reads 0.
+  double weak_geometry_share = 0.005;
 
   void bind(ConfigSection& s);
 };

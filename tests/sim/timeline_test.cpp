@@ -31,12 +31,12 @@ double overlap(const std::vector<Interval>& a, const Interval& b) {
   return total;
 }
 
-fs::path simulate(const std::string& name, const std::string& arguments) {
+// Without the LiDAR (the slow part) unless `lidar`: lidar_degenerate comes from the scans.
+fs::path simulate(const std::string& name, const std::string& arguments, bool lidar = false) {
   const fs::path dir = fs::temp_directory_path() / "livgo_timeline_test" / name;
   fs::remove_all(dir);
-  const auto r = test::run_livgo("simulate " + arguments +
-                                 " --set scenario.lidar=false --set scenario.camera=false -o " +
-                                 dir.string());
+  const auto r = test::run_livgo("simulate " + arguments + (lidar ? "" : " --set scenario.lidar=false") +
+                                 " --set scenario.camera=false -o " + dir.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return dir;
 }
@@ -46,7 +46,8 @@ fs::path simulate(const std::string& name, const std::string& arguments) {
 TEST(Timeline, CorridorIntervalsHoldAnOutageTheRinexConfirms) {
   const fs::path dir = simulate(
       "corridor", "--scenario campus --duration 20 --set trajectory.waypoints=[88,60,0,45,60,0] "
-                  "--set trajectory.waypoint_dim=3 --set trajectory.loop=false");
+                  "--set trajectory.waypoint_dim=3 --set trajectory.loop=false",
+      /*lidar=*/true);
   const YAML::Node scenario = YAML::LoadFile((dir / "scenario.yaml").string());
   const auto corridor = intervals(scenario, "corridor");
   ASSERT_EQ(corridor.size(), 1u);
@@ -87,11 +88,31 @@ TEST(Timeline, StreetCanyonCausesNlos) {
 }
 
 TEST(Timeline, OpenFieldIsDegenerateAndNeverBlocked) {
-  const fs::path dir = simulate("open", "--scenario open --duration 10");
+  const fs::path dir = simulate("open", "--scenario open --duration 10", /*lidar=*/true);
   const YAML::Node scenario = YAML::LoadFile((dir / "scenario.yaml").string());
   EXPECT_GT(overlap(intervals(scenario, "lidar_degenerate"), {0.0, 10.0}), 9.8);
   EXPECT_TRUE(intervals(scenario, "gnss_outage").empty());
   EXPECT_TRUE(intervals(scenario, "gnss_nlos").empty());
+}
+
+// The label comes from what the scans see, not from a region: walking north beside the east
+// block's single facade (ground and one wall) is degenerate; the open square ringed by
+// buildings is not.
+TEST(Timeline, LidarDegenerateFollowsTheScansGeometry) {
+  const fs::path facade = simulate(
+      "facade", "--scenario campus --duration 6 --set trajectory.waypoints=[122.7,16,0,124.5,27,0] "
+                "--set trajectory.waypoint_dim=3 --set trajectory.loop=false --set scenario.gnss=false",
+      /*lidar=*/true);
+  const YAML::Node beside = YAML::LoadFile((facade / "scenario.yaml").string());
+  EXPECT_GT(overlap(intervals(beside, "lidar_degenerate"), {0.5, 6.0}), 5.0);
+  EXPECT_TRUE(fs::exists(facade / "truth_lidar_geometry.csv"));
+
+  const fs::path square = simulate(
+      "square", "--scenario campus --duration 6 --set trajectory.waypoints=[0,0,0,8,0,0] "
+                "--set trajectory.waypoint_dim=3 --set trajectory.loop=false --set scenario.gnss=false",
+      /*lidar=*/true);
+  const YAML::Node open_square = YAML::LoadFile((square / "scenario.yaml").string());
+  EXPECT_LT(overlap(intervals(open_square, "lidar_degenerate"), {0.0, 6.0}), 0.1);
 }
 
 }  // namespace

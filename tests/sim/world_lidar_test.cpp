@@ -123,6 +123,34 @@ TEST(LidarSimulator, LivoxFieldOfViewAndNonRepetition) {
   EXPECT_NE(a.points[0].y, b.points[0].y);  // the next scan samples other directions
 }
 
+// The truth's degeneracy label: a wall with the ground pins two directions and leaves the one
+// along the wall free; a corner of two walls pins all three.
+TEST(LidarSimulator, ScanGeometryFindsTheDirectionNothingPins) {
+  LidarSimOptions options;
+  options.enable_noise = false;
+  World wall_only, corner;
+  for (World* w : {&wall_only, &corner}) {
+    const int m = w->add_material({});
+    w->add_ground(-100, -100, 100, 100, 0.0, m);
+    w->add_box({10, 0, 0}, {1, 200, 30}, 0.0, m);  // a wall 9.5 m ahead, along y
+  }
+  corner.add_box({0, 6, 0}, {200, 1, 30}, 0.0, corner.add_material({}));  // and one along x
+  wall_only.commit();
+  corner.commit();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = so3::exp(Eigen::Vector3d(0, 0, 0.5));  // looking between the two walls
+  pose.translation() = Eigen::Vector3d(0, 0, 1.5);
+  ScanGeometry wall_geometry, corner_geometry;
+  LidarSimulator a(options, 1), b(options, 1);
+  a.scan(0.0, Time(), [&](double) { return pose; }, wall_only, &wall_geometry);
+  b.scan(0.0, Time(), [&](double) { return pose; }, corner, &corner_geometry);
+  ASSERT_GT(wall_geometry.returns, 10000);
+  EXPECT_LT(wall_geometry.weakest_share(), 1e-9);
+  EXPECT_NEAR(std::abs(wall_geometry.weakest_direction().y()), 1.0, 1e-6);
+  EXPECT_GT(corner_geometry.weakest_share(), 0.05);
+  EXPECT_EQ(ScanGeometry{}.weakest_share(), 0.0);
+}
+
 TEST(LidarSimulator, RangeNoiseHasConfiguredSpread) {
   LidarSimOptions options;
   LidarSimulator lidar(options, 3);
