@@ -6,3 +6,6 @@
 # matplotlib, the rtklib_spp figures when /usr/bin/rnx2rtkp exists.
 livgo_add_test(eval_suite_tests SOURCES suite_test.cpp DEPS livgo_cli livgo_eval_suite)
 add_dependencies(eval_suite_tests livgo)
+# The campus degeneracy figures on a 75 s walk (about 15 s: LiDAR simulated, no camera).
+livgo_add_test(lio_degeneracy_tests SOURCES lio_degeneracy_test.cpp DEPS livgo_eval_suite)
+add_dependencies(lio_degeneracy_tests livgo)
