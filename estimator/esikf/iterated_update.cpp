@@ -34,10 +34,22 @@ int drop_weak_directions(const Linearization& lin, Eigen::MatrixXd& A, Eigen::Ve
                                  scale.cwiseInverse().asDiagonal();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scaled);
   if (eig.info() != Eigen::Success) return 0;
+  const bool has_noise = lin.noise_information_factor > 0.0 && lin.noise_information.rows() == k &&
+                         lin.noise_information.cols() == k;
+  Eigen::MatrixXd noise_scaled;
+  if (has_noise) {
+    noise_scaled = scale.cwiseInverse().asDiagonal() * lin.noise_information *
+                   scale.cwiseInverse().asDiagonal();
+  }
   Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(k, k);
   int dropped = 0;
   for (int i = 0; i < k; ++i) {
-    if (eig.eigenvalues()[i] >= lin.min_information) {
+    const Eigen::VectorXd u = eig.eigenvectors().col(i);
+    const double floor =
+        has_noise ? std::max(lin.min_information,
+                             lin.noise_information_factor * u.dot(noise_scaled * u))
+                  : lin.min_information;
+    if (eig.eigenvalues()[i] >= floor) {
       Q += eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose();
     } else {
       ++dropped;
@@ -61,7 +73,7 @@ NormalEquations normal_equations(const Linearization& lin) {
   for (int a = 0; a < k; ++a) {
     for (int b = 0; b < k; ++b) n.raw_HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
   }
-  if (lin.min_information > 0.0) n.dropped = drop_weak_directions(lin, HtVH, HtVr);
+  if (lin.drops_weak_directions()) n.dropped = drop_weak_directions(lin, HtVH, HtVr);
   for (int a = 0; a < k; ++a) {
     n.HtVr[lin.columns[a]] += HtVr[a];
     for (int b = 0; b < k; ++b) n.HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
@@ -166,7 +178,7 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
     if (sees_consider) {
       step = consider_step(lin, P_it, C_it, consider->covariance, offset, posterior_cov,
                            posterior_cross);
-    } else if (lin.rows() > idx::dim || lin.min_information > 0.0) {
+    } else if (lin.rows() > idx::dim || lin.drops_weak_directions()) {
       // Information form: (P^-1 + H^T V^-1 H) d = H^T V^-1 r - P^-1 offset.
       const Covariance P_inv = P_it.ldlt().solve(Covariance::Identity());
       const Covariance A = P_inv + ne.HtVH;

@@ -27,6 +27,15 @@ struct Linearization {
   // update leaves the prior alone there (Zhang et al. 2016, "solution remapping").
   double min_information = 0.0;
   Eigen::VectorXd column_scale;  // empty: all 1
+  // The information the rows' shared map errors alone would give (columns x columns, unscaled;
+  // empty: not known). A LiDAR plane's normal is fitted with an error, so every row matched to
+  // it "observes" the directions along the plane by that error's size. Eigen-directions with
+  // less information than noise_information_factor times this are dropped as well.
+  Eigen::MatrixXd noise_information;
+  double noise_information_factor = 0.0;
+  bool drops_weak_directions() const {
+    return min_information > 0.0 || (noise_information_factor > 0.0 && noise_information.size() > 0);
+  }
   // d h / d (consider error), rows x ConsiderBlock::size(), for rows that also depend on the
   // consider block passed to iterated_update (TDCP on its anchor). Empty: they do not.
   Eigen::MatrixXd consider_jacobian;

@@ -18,6 +18,9 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
   s.field("min_variance_m2", min_variance_m2, "floor of a point-to-plane residual variance");
   s.field("min_information", min_information,
           "pose directions with less scan information than this (m^-2) follow the IMU, 0: off");
+  s.field("plane_noise_factor", plane_noise_factor,
+          "position directions with less information than this times the planes' normal "
+          "noise alone gives follow the IMU, 0: off");
   s.field("rotation_scale_m", rotation_scale_m,
           "rotation information is counted at this lever, m (rad -> m)");
   s.field("threads", threads, "threads for the plane association");
@@ -34,6 +37,24 @@ std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vect
     out.push_back(imu_R_lidar * c * imu_R_lidar.transpose());
   }
   return out;
+}
+
+void add_plane_noise_information(const Eigen::Matrix3d& normal_covariance, double variance,
+                                 bool with_map_offset, Eigen::MatrixXd& information) {
+  // The row's position Jacobian is n^T; with the normal off by dn it claims dn of information
+  // along the plane that it does not have, E[dn dn^T] / variance. (Its rotation Jacobian is
+  // off by as much, but a normal error only tilts the rotation by its own size: plain noise.)
+  // A normal known to worse than about a radian is a random direction: its unit of
+  // information lands anywhere (the first-order covariance of a plane whose two smallest
+  // spreads are alike is far larger than that), so the covariance is capped at trace 1.
+  const double trace = normal_covariance.trace();
+  const Eigen::Matrix3d c = (trace > 1.0 ? 1.0 / trace : 1.0) * normal_covariance / variance;
+  information.block<3, 3>(3, 3) += c;
+  if (with_map_offset) {
+    information.block<3, 3>(6, 6) += c;
+    information.block<3, 3>(3, 6) -= c;
+    information.block<3, 3>(6, 3) -= c;
+  }
 }
 
 PointToPlaneModel::PointToPlaneModel(const VoxelMap& map,
@@ -103,6 +124,9 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   out.residual.resize(m);
   out.jacobian.resize(m, cols);
   out.variance.resize(m);
+  const bool noise = options_.plane_noise_factor > 0.0;
+  out.noise_information_factor = options_.plane_noise_factor;
+  if (noise) out.noise_information = Eigen::MatrixXd::Zero(cols, cols);
   for (int k = 0; k < m; ++k) {
     const Match& match = matches_[k];
     const Eigen::Vector3d& p = points_[match.point];
@@ -117,6 +141,9 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
     const double var = (J_plane * match.plane_covariance * J_plane.transpose())(0, 0) +
                        n.dot(x.R * covariances_[match.point] * x.R.transpose() * n);
     out.variance[k] = std::max(var, options_.min_variance_m2);
+    if (noise) add_plane_noise_information(match.plane_covariance.topLeftCorner<3, 3>(),
+                                           out.variance[k], estimate_map_offset_,
+                                           out.noise_information);
   }
   return true;
 }

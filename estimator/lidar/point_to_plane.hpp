@@ -25,9 +25,22 @@ struct PointToPlaneOptions {
   // artefact; well-structured frames have 1e4-1e6 in every direction.
   double min_information = 1000.0;
   double rotation_scale_m = 10.0;
+  // Position directions with less information than this many times what the planes' normal
+  // errors alone would give follow the IMU too (Linearization::noise_information); 0: off.
+  // Off: with a perfect IMU (the simulator's imu.enable_noise=false) 3 takes the campus walk's
+  // LIO from 4.46 to 0.06 m ATE (the corridor's 600-2500 m^-2 along its axis is this noise
+  // and dragged the velocity by 7 cm/s), but with the simulated IMU's noise and biases it
+  // drops weak real information too and the unresolved accelerometer bias drifts instead
+  // (seed 1: 0.35 -> 0.41, 1.82 or 11 m for factors 3, 1.5 and 1: README, campus row).
+  double plane_noise_factor = 0.0;
   int threads = 2;                     // for the plane association (the costly part)
   void bind(ConfigSection& s);
 };
+
+// Adds one row's share of Linearization::noise_information over the model's columns
+// (rotation, position[, map offset]): the information its plane's normal error alone gives.
+void add_plane_noise_information(const Eigen::Matrix3d& normal_covariance, double variance,
+                                 bool with_map_offset, Eigen::MatrixXd& information);
 
 class PointToPlaneModel : public esikf::MeasurementModel {
  public:

@@ -245,6 +245,41 @@ TEST(IteratedUpdate, WeakDirectionsAreLeftToThePrior) {
   }
 }
 
+// The same model with a noise floor instead of a fixed one: x's 10 m^-2 is kept while its
+// expected noise is 2 (factor 3: floor 6), dropped once the noise is 5 (floor 15); z's 1e4 is
+// kept either way.
+class NoisyWeakDirectionModel : public WeakDirectionModel {
+ public:
+  explicit NoisyWeakDirectionModel(double x_noise) : WeakDirectionModel(0.0), x_noise_(x_noise) {}
+  bool linearize(const State& x, bool reassociate, Linearization& out) override {
+    WeakDirectionModel::linearize(x, reassociate, out);
+    out.noise_information = Eigen::MatrixXd::Zero(3, 3);
+    out.noise_information(0, 0) = x_noise_;
+    out.noise_information(2, 2) = 50.0;
+    out.noise_information_factor = 3.0;
+    return true;
+  }
+  double x_noise_;
+};
+
+TEST(IteratedUpdate, DirectionsWithinTheirNoiseAreLeftToThePrior) {
+  for (const double x_noise : {2.0, 5.0}) {
+    State x;
+    Covariance P = Covariance::Identity();
+    NoisyWeakDirectionModel model(x_noise);
+    const UpdateResult r = iterated_update(x, P, model, IteratedUpdateOptions{});
+    ASSERT_TRUE(r.applied);
+    EXPECT_NEAR(x.p.z(), 0.5, 1e-3);
+    if (x_noise > 3.0) {
+      EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
+      EXPECT_EQ(r.dropped_directions, 1);  // y has no information and no noise: kept, empty
+    } else {
+      EXPECT_NEAR(x.p.x(), 2.0 * 10.0 / 11.0, 1e-6);
+      EXPECT_EQ(r.dropped_directions, 0);
+    }
+  }
+}
+
 // Ranges from beacons to three points fixed on the body: nonlinear in position and rotation,
 // and (with three non-collinear points) observable in all six pose degrees of freedom.
 class RangeModel : public MeasurementModel {

@@ -208,6 +208,23 @@ TEST(PointToPlane, JacobianMatchesNumerical) {
 // The weak-direction rule must drop the same pose directions with the offset's columns as
 // without them (plus the offset's own null space): on a bare floor the horizontal position is
 // weak; with the offset held (tiny prior) the update lands where the 6-column one does.
+// A row's noise information: its normal covariance over its variance on the position block
+// (rotation untouched), the map offset seeing it with the opposite sign, and a normal worse
+// than a radian counted as a random direction (trace 1).
+TEST(PointToPlane, PlaneNoiseInformationIsTheNormalErrorOverTheVariance) {
+  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(9, 9);
+  const Eigen::Matrix3d small = Eigen::Vector3d(1e-4, 4e-4, 0).asDiagonal();
+  add_plane_noise_information(small, 1e-3, true, info);
+  EXPECT_NEAR(info(3, 3), 0.1, 1e-12);
+  EXPECT_NEAR(info(4, 4), 0.4, 1e-12);
+  EXPECT_NEAR(info(7, 7), 0.4, 1e-12);
+  EXPECT_NEAR(info(4, 7), -0.4, 1e-12);
+  EXPECT_EQ((info.topLeftCorner<3, 3>().norm()), 0.0);
+  Eigen::MatrixXd capped = Eigen::MatrixXd::Zero(6, 6);
+  add_plane_noise_information(Eigen::Matrix3d::Identity() * 40.0, 0.5, false, capped);
+  EXPECT_NEAR((capped.block<3, 3>(3, 3).trace()), 2.0, 1e-12);  // trace 1 over variance 0.5
+}
+
 TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
   VoxelMapOptions o;
   o.voxel_size = 1.0;
