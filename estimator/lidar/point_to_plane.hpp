@@ -31,7 +31,7 @@ struct PointToPlaneOptions {
   // LIO from 4.46 to 0.06 m ATE (the corridor's 600-2500 m^-2 along its axis is this noise
   // and dragged the velocity by 7 cm/s), but with the simulated IMU's noise and biases it
   // drops weak real information too and the unresolved accelerometer bias drifts instead
-  // (seed 1: 0.35 -> 0.41, 1.82 or 11 m for factors 3, 1.5 and 1: README, campus row).
+  // (seed 1: 0.35 -> 1.82 / 0.49 / 11 m for factors 3 / 1.5 / 1: README, campus row).
   double plane_noise_factor = 0.0;
   int threads = 2;                     // for the plane association (the costly part)
   void bind(ConfigSection& s);
