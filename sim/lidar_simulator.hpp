@@ -41,7 +41,7 @@ struct LidarSimOptions {
 // point-to-plane information of an ideal scan is sum(n n^T) / range_noise^2, so the smallest
 // eigenvalue of sum(n n^T) over the return count is the share of returns that pin the weakest
 // translation direction. About 0 in a plain corridor (along its axis), over flat ground (x, y)
-// or beside a single wall (along it); 0.05-0.3 among buildings.
+// or beside a single wall (along it); 0.01-0.25 among buildings or trees (campus walk).
 struct ScanGeometry {
   Eigen::Matrix3d normal_moment = Eigen::Matrix3d::Zero();
   long long returns = 0;
