@@ -683,8 +683,8 @@ void Estimator::check_gnss_start_tilt() {
   const Eigen::Matrix3d relevel =
       Eigen::Quaterniond::FromTwoVectors(corrected, state_.gravity.normalized()).toRotationMatrix();
   state_.R = relevel * state_.R;
-  restart_at_velocity(start_G_R_enu_ * rates->gnss_velocity_enu,
-                      covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel));
+  const Eigen::Matrix3d velocity_cov = covariance_.block<3, 3>(esikf::idx::vel, esikf::idx::vel);
+  restart_at_velocity(start_G_R_enu_ * rates->gnss_velocity_enu, velocity_cov);
   gnss_->forget_livo_history();  // the frames so far carry the old tilt's velocity drift
   std::ostringstream msg;
   msg.precision(3);

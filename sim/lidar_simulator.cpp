@@ -27,15 +27,11 @@ void LidarSimOptions::bind(ConfigSection& s) {
   s.field("enable_noise", enable_noise);
 }
 
-double ScanGeometry::weakest_share() const {
-  if (returns <= 0) return 0.0;
+ScanGeometry::Weakest ScanGeometry::weakest() const {
+  if (returns <= 0) return {};
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(normal_moment);
-  return std::max(0.0, eig.eigenvalues()(0)) / static_cast<double>(returns);
-}
-
-Eigen::Vector3d ScanGeometry::weakest_direction() const {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(normal_moment);
-  return eig.eigenvectors().col(0);
+  return {std::max(0.0, eig.eigenvalues()(0)) / static_cast<double>(returns),
+          eig.eigenvectors().col(0)};
 }
 
 LidarSimulator::LidarSimulator(const LidarSimOptions& options, std::uint64_t seed)

@@ -45,8 +45,11 @@ struct LidarSimOptions {
 struct ScanGeometry {
   Eigen::Matrix3d normal_moment = Eigen::Matrix3d::Zero();
   long long returns = 0;
-  double weakest_share() const;              // 0 without returns
-  Eigen::Vector3d weakest_direction() const;  // unit, world frame
+  struct Weakest {
+    double share = 0.0;                                // 0 without returns
+    Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // unit, world frame
+  };
+  Weakest weakest() const;
 };
 
 class LidarSimulator {

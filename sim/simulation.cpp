@@ -359,11 +359,11 @@ SimulationSummary simulate(const SimulationOptions& input, const std::string& ou
       const LidarScan scan = lidar.scan(
           t0, clocks.gpst(t0), [&](double tau) { return body_pose(trajectory->at(tau)) * I_T_L; },
           scene.world, &geometry);
-      const double share = geometry.weakest_share();
-      const Eigen::Vector3d weakest = geometry.weakest_direction();
-      lidar_geometry_truth.row({seconds(clocks.gpst(t0)), double(geometry.returns), share,
-                                weakest.x(), weakest.y(), weakest.z()});
-      timeline.sample("lidar_degenerate", t0, share < sc.weak_geometry_share);
+      const ScanGeometry::Weakest weakest = geometry.weakest();
+      lidar_geometry_truth.row({seconds(clocks.gpst(t0)), double(geometry.returns), weakest.share,
+                                weakest.direction.x(), weakest.direction.y(),
+                                weakest.direction.z()});
+      timeline.sample("lidar_degenerate", t0, weakest.share < sc.weak_geometry_share);
       if (o.lidar.pattern == LidarPattern::spinning)
         bag.write_pointcloud2(rig.topics.lidar, scan, clocks.bag_unix_ns(t0));
       else

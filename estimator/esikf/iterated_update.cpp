@@ -50,7 +50,7 @@ int drop_weak_directions(const Linearization& lin, Eigen::MatrixXd& A, Eigen::Ve
                              lin.noise_information_factor * u.dot(noise_scaled * u))
                   : lin.min_information;
     if (eig.eigenvalues()[i] >= floor) {
-      Q += eig.eigenvectors().col(i) * eig.eigenvectors().col(i).transpose();
+      Q += u * u.transpose();
     } else {
       ++dropped;
     }

@@ -202,10 +202,11 @@ TEST(IteratedUpdate, InformationFormAgreesWithCovarianceForm) {
 }
 
 // Position measured strongly in z and weakly in x (a flat floor whose plane fits are slightly
-// tilted): below min_information the weak direction must be left to the prior.
+// tilted): below min_information, or below 3 times the rows' expected noise information when
+// that is given, the weak direction must be left to the prior.
 class WeakDirectionModel : public MeasurementModel {
  public:
-  WeakDirectionModel(double floor) : floor_(floor) {}
+  WeakDirectionModel(double floor, double x_noise) : floor_(floor), x_noise_(x_noise) {}
   bool linearize(const State& x, bool, Linearization& out) override {
     out.columns = {idx::pos, idx::pos + 1, idx::pos + 2};
     out.residual.resize(2);
@@ -218,64 +219,41 @@ class WeakDirectionModel : public MeasurementModel {
     out.residual[1] = 2.0 - x.p.x();
     out.variance[1] = 0.1;
     out.min_information = floor_;
+    if (x_noise_ > 0.0) {
+      out.noise_information = Eigen::MatrixXd::Zero(3, 3);
+      out.noise_information(0, 0) = x_noise_;
+      out.noise_information(2, 2) = 50.0;  // z's 1e4 is far above 3 x 50
+      out.noise_information_factor = 3.0;
+    }
     return true;
   }
-  double floor_;
+  double floor_, x_noise_;
 };
 
 TEST(IteratedUpdate, WeakDirectionsAreLeftToThePrior) {
-  for (const double floor : {0.0, 100.0}) {
+  struct Case {
+    double floor, x_noise;
+    int dropped;  // x dropped when > 0
+  };
+  // No floor; floor 100 (drops x's 10 and y's 0); noise 2 (x's floor 6: kept), noise 5 (15:
+  // dropped; y has neither information nor noise, so its floor is 0 and it stays, empty).
+  for (const Case c : {Case{0.0, 0.0, 0}, Case{100.0, 0.0, 2}, Case{0.0, 2.0, 0},
+                       Case{0.0, 5.0, 1}}) {
     State x;
     Covariance P = Covariance::Identity();
-    WeakDirectionModel model(floor);
+    WeakDirectionModel model(c.floor, c.x_noise);
     const UpdateResult r = iterated_update(x, P, model, IteratedUpdateOptions{});
     ASSERT_TRUE(r.applied);
     EXPECT_NEAR(x.p.z(), 0.5, 1e-3);
     // The information reported for the degeneracy measure is the model's, weak part included.
     EXPECT_NEAR(r.information(idx::pos, idx::pos), 10.0, 1e-9);
-    if (floor > 0.0) {
-      EXPECT_EQ(r.dropped_directions, 2);  // x (10) and y (0) are below 100
+    EXPECT_EQ(r.dropped_directions, c.dropped) << c.floor << " " << c.x_noise;
+    if (c.dropped > 0) {
       EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
       EXPECT_NEAR(P(idx::pos, idx::pos), 1.0, 1e-12);
     } else {
-      EXPECT_EQ(r.dropped_directions, 0);
       EXPECT_NEAR(x.p.x(), 2.0 * 10.0 / 11.0, 1e-6);
       EXPECT_LT(P(idx::pos, idx::pos), 0.1);
-    }
-  }
-}
-
-// The same model with a noise floor instead of a fixed one: x's 10 m^-2 is kept while its
-// expected noise is 2 (factor 3: floor 6), dropped once the noise is 5 (floor 15); z's 1e4 is
-// kept either way.
-class NoisyWeakDirectionModel : public WeakDirectionModel {
- public:
-  explicit NoisyWeakDirectionModel(double x_noise) : WeakDirectionModel(0.0), x_noise_(x_noise) {}
-  bool linearize(const State& x, bool reassociate, Linearization& out) override {
-    WeakDirectionModel::linearize(x, reassociate, out);
-    out.noise_information = Eigen::MatrixXd::Zero(3, 3);
-    out.noise_information(0, 0) = x_noise_;
-    out.noise_information(2, 2) = 50.0;
-    out.noise_information_factor = 3.0;
-    return true;
-  }
-  double x_noise_;
-};
-
-TEST(IteratedUpdate, DirectionsWithinTheirNoiseAreLeftToThePrior) {
-  for (const double x_noise : {2.0, 5.0}) {
-    State x;
-    Covariance P = Covariance::Identity();
-    NoisyWeakDirectionModel model(x_noise);
-    const UpdateResult r = iterated_update(x, P, model, IteratedUpdateOptions{});
-    ASSERT_TRUE(r.applied);
-    EXPECT_NEAR(x.p.z(), 0.5, 1e-3);
-    if (x_noise > 3.0) {
-      EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
-      EXPECT_EQ(r.dropped_directions, 1);  // y has no information and no noise: kept, empty
-    } else {
-      EXPECT_NEAR(x.p.x(), 2.0 * 10.0 / 11.0, 1e-6);
-      EXPECT_EQ(r.dropped_directions, 0);
     }
   }
 }

@@ -145,10 +145,10 @@ TEST(LidarSimulator, ScanGeometryFindsTheDirectionNothingPins) {
   a.scan(0.0, Time(), [&](double) { return pose; }, wall_only, &wall_geometry);
   b.scan(0.0, Time(), [&](double) { return pose; }, corner, &corner_geometry);
   ASSERT_GT(wall_geometry.returns, 10000);
-  EXPECT_LT(wall_geometry.weakest_share(), 1e-9);
-  EXPECT_NEAR(std::abs(wall_geometry.weakest_direction().y()), 1.0, 1e-6);
-  EXPECT_GT(corner_geometry.weakest_share(), 0.05);
-  EXPECT_EQ(ScanGeometry{}.weakest_share(), 0.0);
+  EXPECT_LT(wall_geometry.weakest().share, 1e-9);
+  EXPECT_NEAR(std::abs(wall_geometry.weakest().direction.y()), 1.0, 1e-6);
+  EXPECT_GT(corner_geometry.weakest().share, 0.05);
+  EXPECT_EQ(ScanGeometry{}.weakest().share, 0.0);
 }
 
 TEST(LidarSimulator, RangeNoiseHasConfiguredSpread) {
