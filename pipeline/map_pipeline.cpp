@@ -75,7 +75,7 @@ class FrameTable {
             "lambda_max_position,"
             "preprocess_ms,propagate_ms,undistort_ms,update_ms,map_ms,total_ms,reason,"
             "gyro_bias_x,gyro_bias_y,gyro_bias_z,accel_bias_x,accel_bias_y,accel_bias_z,"
-            "speed_mps\n";
+            "speed_mps,velocity_x,velocity_y,velocity_z,gravity_x,gravity_y,gravity_z\n";
     out_.setf(std::ios::fixed);
   }
   void add(const FrameResult& r) {
@@ -93,7 +93,8 @@ class FrameTable {
     const auto& x = r.state;
     out_ << ',' << x.gyro_bias.x() << ',' << x.gyro_bias.y() << ',' << x.gyro_bias.z() << ','
          << x.accel_bias.x() << ',' << x.accel_bias.y() << ',' << x.accel_bias.z() << ','
-         << x.v.norm() << "\n";
+         << x.v.norm() << ',' << x.v.x() << ',' << x.v.y() << ',' << x.v.z() << ','
+         << x.gravity.x() << ',' << x.gravity.y() << ',' << x.gravity.z() << "\n";
   }
   void close(const std::string& path) {
     out_.close();

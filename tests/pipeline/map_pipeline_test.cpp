@@ -5,6 +5,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
 #include <filesystem>
 #include <optional>
 #include <fstream>
@@ -88,6 +91,23 @@ TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
     EXPECT_GE(rows.front().t, t0 - 1e-6);
     EXPECT_LE(rows.back().t, t1 + 1e-6);
     EXPECT_GT(rows.back().t - rows.front().t, 10.0);
+  }
+  {
+    // frames.csv: the velocity and gravity in G per frame (for finding where a run drifted).
+    std::ifstream csv(out / "frames.csv");
+    std::string header, line, last;
+    std::getline(csv, header);
+    while (std::getline(csv, line)) last = line;
+    ASSERT_NE(header.find(",velocity_x,velocity_y,velocity_z,gravity_x,gravity_y,gravity_z"),
+              std::string::npos) << header;
+    std::vector<double> tail;
+    std::stringstream fields(last);
+    for (std::string f; std::getline(fields, f, ',');) tail.push_back(std::atof(f.c_str()));
+    ASSERT_GE(tail.size(), 7u);
+    const double* v = &tail[tail.size() - 6];
+    const double speed = tail[tail.size() - 7];
+    EXPECT_NEAR(std::hypot(v[0], v[1], v[2]), speed, 1e-5) << last;
+    EXPECT_NEAR(std::hypot(v[3], v[4], v[5]), 9.81, 1e-3) << last;
   }
   const std::string run_log = [&] {
     std::ifstream in(out / "run.log");
