@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -207,8 +208,11 @@ struct VoxelMap::Node {
   int new_points = 0;   // since the last fit
   bool fitted = false;  // first fit done (later fits follow refit_every)
   bool frozen = false;  // reached max_points_per_voxel: plane fixed, points dropped
-  std::unique_ptr<PlaneFit> plane;  // set while the last fit was planar
-  std::unique_ptr<std::array<std::unique_ptr<Node>, 8>> children;
+  // Both inline: every association walks root -> children -> plane, and each pointer to
+  // follow there was a cache miss of its own.
+  std::optional<PlaneFit> plane;  // set while the last fit was planar
+  bool has_children = false;
+  std::array<std::unique_ptr<Node>, 8> children;
 
   Node(const Eigen::Vector3d& c, double half, int l) : center(c), half_size(half), layer(l) {}
 
@@ -220,7 +224,7 @@ struct VoxelMap::Node {
 
   Node& child_for(const Eigen::Vector3d& p) {
     const int i = child_index(p);
-    std::unique_ptr<Node>& child = (*children)[static_cast<std::size_t>(i)];
+    std::unique_ptr<Node>& child = children[static_cast<std::size_t>(i)];
     if (!child) {
       const double q = 0.5 * half_size;
       const Eigen::Vector3d offset((i & 1) ? q : -q, (i & 2) ? q : -q, (i & 4) ? q : -q);
@@ -236,7 +240,7 @@ struct VoxelMap::Node {
   }
 
   void add(const MapPoint& point, const VoxelMapOptions& o) {
-    if (children) {
+    if (has_children) {
       child_for(point.position).add(point, o);
       return;
     }
@@ -248,7 +252,7 @@ struct VoxelMap::Node {
     const bool refit = fitted && new_points >= o.refit_every;
     if (!(full || first_fit || refit)) return;
     fit(o);
-    if (full && !children) freeze();
+    if (full && !has_children) freeze();
   }
 
   void fit(const VoxelMapOptions& o) {
@@ -259,7 +263,7 @@ struct VoxelMap::Node {
         f.valid && f.eigenvalues(0) < o.planar_threshold *
                                           std::pow(o.planar_threshold_layer_scale, layer);
     if (thin && f.eigenvalues(1) >= o.min_spread_ratio * f.eigenvalues(2)) {
-      plane = std::make_unique<PlaneFit>(std::move(f));
+      plane = std::move(f);
       return;
     }
     plane.reset();
@@ -269,7 +273,7 @@ struct VoxelMap::Node {
   }
 
   void split(const VoxelMapOptions& o) {
-    children = std::make_unique<std::array<std::unique_ptr<Node>, 8>>();
+    has_children = true;
     std::vector<MapPoint> moved;
     moved.swap(points);
     for (const MapPoint& p : moved) child_for(p.position).add(p, o);
@@ -286,16 +290,16 @@ struct VoxelMap::Node {
       consider(*plane, layer, p, cov, o.sigma_gate, o.extent_sigma, best);
       return;
     }
-    if (!children) return;
-    const std::unique_ptr<Node>& child = (*children)[static_cast<std::size_t>(child_index(p))];
+    if (!has_children) return;
+    const std::unique_ptr<Node>& child = children[static_cast<std::size_t>(child_index(p))];
     if (child) child->search(p, cov, o, best);
   }
 
   void count(std::size_t& planes, std::size_t& stored) const {
     if (plane) ++planes;
     stored += points.size();
-    if (!children) return;
-    for (const std::unique_ptr<Node>& child : *children) {
+    if (!has_children) return;
+    for (const std::unique_ptr<Node>& child : children) {
       if (child) child->count(planes, stored);
     }
   }
