@@ -62,6 +62,38 @@ int drop_weak_directions(const Linearization& lin, Eigen::MatrixXd& A, Eigen::Ve
   return dropped;
 }
 
+// With rows sharing group errors the rows' covariance is V + U Sigma U^T, block-diagonal by
+// group; per group (Woodbury, written without Sigma^-1: a plane's covariance is singular)
+//   H^T (V + U Sigma U^T)^-1 H = H^T V^-1 H - A^T M A,  A = U^T V^-1 H,
+//   M = (I + Sigma U^T V^-1 U)^-1 Sigma,  and the same with r in place of H on the right.
+void subtract_shared_errors(const Linearization& lin, const Eigen::VectorXd& w,
+                            Eigen::MatrixXd& HtVH, Eigen::VectorXd& HtVr) {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  const int k = static_cast<int>(lin.columns.size());
+  const size_t groups = lin.shared_covariance.size();
+  std::vector<Eigen::MatrixXd> A(groups, Eigen::MatrixXd::Zero(6, k));
+  std::vector<Mat6> B(groups, Mat6::Zero());
+  std::vector<Vec6> c(groups, Vec6::Zero());
+  for (int i = 0; i < lin.rows(); ++i) {
+    const int g = lin.shared_group[i];
+    if (g < 0 || static_cast<size_t>(g) >= groups) continue;
+    const Vec6 u = lin.shared_sensitivity.row(i).transpose() * w[i];
+    A[g].noalias() += u * lin.jacobian.row(i);
+    B[g].noalias() += u * lin.shared_sensitivity.row(i);
+    c[g] += u * lin.residual[i];
+  }
+  for (size_t g = 0; g < groups; ++g) {
+    const Mat6& sigma = lin.shared_covariance[g];
+    Mat6 I_plus = sigma * B[g];
+    I_plus.diagonal().array() += 1.0;
+    const Mat6 M = I_plus.partialPivLu().solve(sigma);
+    HtVH.noalias() -= A[g].transpose() * M * A[g];
+    HtVr.noalias() -= A[g].transpose() * (M * c[g]);
+  }
+  HtVH = 0.5 * (HtVH + HtVH.transpose()).eval();
+}
+
 // Accumulates H^T V^-1 H and H^T V^-1 r over the touched columns only: LiDAR touches 6 of 23.
 NormalEquations normal_equations(const Linearization& lin) {
   const int k = static_cast<int>(lin.columns.size());
@@ -69,6 +101,7 @@ NormalEquations normal_equations(const Linearization& lin) {
   const Eigen::MatrixXd Hw = lin.jacobian.transpose() * w.asDiagonal();  // k x m
   Eigen::MatrixXd HtVH = Hw * lin.jacobian;
   Eigen::VectorXd HtVr = Hw * lin.residual;
+  if (lin.has_shared_errors()) subtract_shared_errors(lin, w, HtVH, HtVr);
   NormalEquations n;
   for (int a = 0; a < k; ++a) {
     for (int b = 0; b < k; ++b) n.raw_HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
@@ -173,12 +206,13 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
                                lin.consider_jacobian.cols() == consider->size();
     const Cross C_it = has_consider ? Cross(J_inv * consider->cross) : Cross();
     ErrorVector step;
-    // Weak directions can only be dropped from the information, so that form is used then.
+    // Weak directions can only be dropped from the information, and shared errors are only
+    // modelled there, so that form is used then.
     // Rows correlated with a consider block need the joint prior of state and block instead.
     if (sees_consider) {
       step = consider_step(lin, P_it, C_it, consider->covariance, offset, posterior_cov,
                            posterior_cross);
-    } else if (lin.rows() > idx::dim || lin.drops_weak_directions()) {
+    } else if (lin.rows() > idx::dim || lin.drops_weak_directions() || lin.has_shared_errors()) {
       // Information form: (P^-1 + H^T V^-1 H) d = H^T V^-1 r - P^-1 offset.
       const Covariance P_inv = P_it.ldlt().solve(Covariance::Identity());
       const Covariance A = P_inv + ne.HtVH;

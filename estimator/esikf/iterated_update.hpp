@@ -36,6 +36,20 @@ struct Linearization {
   bool drops_weak_directions() const {
     return min_information > 0.0 || (noise_information_factor > 0.0 && noise_information.size() > 0);
   }
+  // Errors shared by groups of rows. A LiDAR plane is fitted once, with an error in its normal
+  // and centre, and every point matched to it sees that same error: counted per row, a plane
+  // with a hundred points claims a hundred times what its fit allows. Row i of group
+  // g = shared_group[i] (-1: its own noise only) has the error shared_sensitivity.row(i) e_g,
+  // e_g ~ N(0, shared_covariance[g]), on top of `variance`, which is then its own noise only.
+  // The information form uses the rows' joint covariance V + U Sigma U^T (the Woodbury form,
+  // one 6x6 solve per group); the covariance and consider forms see `variance` only.
+  std::vector<int> shared_group;  // empty: no shared errors
+  Eigen::Matrix<double, Eigen::Dynamic, 6> shared_sensitivity;
+  std::vector<Eigen::Matrix<double, 6, 6>> shared_covariance;
+  bool has_shared_errors() const {
+    return !shared_covariance.empty() && shared_group.size() == static_cast<size_t>(rows()) &&
+           shared_sensitivity.rows() == rows();
+  }
   // d h / d (consider error), rows x ConsiderBlock::size(), for rows that also depend on the
   // consider block passed to iterated_update (TDCP on its anchor). Empty: they do not.
   Eigen::MatrixXd consider_jacobian;

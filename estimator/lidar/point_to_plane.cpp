@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <thread>
+#include <unordered_map>
 
 #include "core/lie.hpp"
 
@@ -23,6 +24,9 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
           "noise alone gives follow the IMU, 0: off");
   s.field("rotation_scale_m", rotation_scale_m,
           "rotation information is counted at this lever, m (rad -> m)");
+  s.field("shared_plane_errors", shared_plane_errors,
+          "a plane's fit error is one error shared by all points matched to it (false: "
+          "independent per point)");
   s.field("threads", threads, "threads for the plane association");
 }
 
@@ -91,7 +95,7 @@ void PointToPlaneModel::associate(const esikf::State& x) {
       const Eigen::Matrix3d cov = x.R * covariances_[i] * x.R.transpose() +
                                   Rp_hat * prior_rot_cov_ * Rp_hat.transpose() + prior_pos_cov_;
       if (const auto plane = map_.match(world, cov)) {
-        out.push_back(Match{i, plane->normal, plane->center, plane->covariance});
+        out.push_back(Match{i, plane->normal, plane->center, plane->covariance, plane->plane_id});
       }
     }
   };
@@ -127,6 +131,14 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   const bool noise = options_.plane_noise_factor > 0.0;
   out.noise_information_factor = options_.plane_noise_factor;
   if (noise) out.noise_information = Eigen::MatrixXd::Zero(cols, cols);
+  const bool shared = options_.shared_plane_errors;
+  out.shared_group.clear();
+  out.shared_covariance.clear();
+  std::unordered_map<const void*, int> group_of_plane;
+  if (shared) {
+    out.shared_group.resize(m);
+    out.shared_sensitivity.resize(m, 6);
+  }
   for (int k = 0; k < m; ++k) {
     const Match& match = matches_[k];
     const Eigen::Vector3d& p = points_[match.point];
@@ -138,9 +150,17 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
     if (estimate_map_offset_) out.jacobian.block<1, 3>(k, 6) = -n.transpose();
     Eigen::Matrix<double, 1, 6> J_plane;
     J_plane << (world - match.center).transpose(), -n.transpose();
-    const double var = (J_plane * match.plane_covariance * J_plane.transpose())(0, 0) +
-                       n.dot(x.R * covariances_[match.point] * x.R.transpose() * n);
-    out.variance[k] = std::max(var, options_.min_variance_m2);
+    const double point_var = n.dot(x.R * covariances_[match.point] * x.R.transpose() * n);
+    const double plane_var = (J_plane * match.plane_covariance * J_plane.transpose())(0, 0);
+    if (shared) {
+      const auto [it, added] =
+          group_of_plane.emplace(match.plane_id, static_cast<int>(out.shared_covariance.size()));
+      if (added) out.shared_covariance.push_back(match.plane_covariance);
+      out.shared_group[k] = it->second;
+      out.shared_sensitivity.row(k) = J_plane;
+    }
+    out.variance[k] = std::max(shared ? point_var : point_var + plane_var,
+                               options_.min_variance_m2);
     if (noise) add_plane_noise_information(match.plane_covariance.topLeftCorner<3, 3>(),
                                            out.variance[k], estimate_map_offset_,
                                            out.noise_information);

@@ -33,6 +33,10 @@ struct PointToPlaneOptions {
   // drops weak real information too and the unresolved accelerometer bias drifts instead
   // (seed 1: 0.35 -> 1.82 / 0.49 / 11 m for factors 3 / 1.5 / 1: README, campus row).
   double plane_noise_factor = 0.0;
+  // A plane's fit error is shared by all points matched to it (true; see
+  // Linearization::shared_group) or counted as independent noise per point (false, VoxelMap's
+  // and FAST-LIVO2's model).
+  bool shared_plane_errors = false;
   int threads = 2;                     // for the plane association (the costly part)
   void bind(ConfigSection& s);
 };
@@ -62,6 +66,7 @@ class PointToPlaneModel : public esikf::MeasurementModel {
     Eigen::Vector3d normal;
     Eigen::Vector3d center;
     Eigen::Matrix<double, 6, 6> plane_covariance;
+    const void* plane_id;
   };
   void associate(const esikf::State& x);
 

@@ -71,6 +71,8 @@ struct PlaneMatch {
   // Of `distance`: J cov_plane J^T + n^T cov_point n, J = [p - center, -normal]^T (1x6).
   double variance = 0.0;
   int layer = 0;  // octree layer of the matched leaf
+  // Which plane it is (the same for every match to it while the map is not modified).
+  const void* plane_id = nullptr;
 };
 
 // Least-squares plane through points with the first-order covariance of [normal; center].

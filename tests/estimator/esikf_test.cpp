@@ -258,6 +258,95 @@ TEST(IteratedUpdate, WeakDirectionsAreLeftToThePrior) {
   }
 }
 
+// Rows in groups that share an error (points on one fitted plane): the update must equal the
+// Kalman update with the rows' full covariance V + U Sigma U^T, also when Sigma is singular
+// (a plane's covariance is), and some rows have no group.
+class SharedErrorModel : public MeasurementModel {
+ public:
+  explicit SharedErrorModel(std::mt19937& rng) {
+    std::normal_distribution<double> n(0.0, 1.0);
+    const int rows = 40;
+    H_.resize(rows, 6);
+    z_.resize(rows);
+    variance_.resize(rows);
+    U_.resize(rows, 6);
+    group_.resize(rows);
+    for (int i = 0; i < rows; ++i) {
+      for (int c = 0; c < 6; ++c) H_(i, c) = n(rng);
+      for (int c = 0; c < 6; ++c) U_(i, c) = n(rng);
+      z_[i] = n(rng);
+      variance_[i] = 0.01 * (1.0 + std::abs(n(rng)));
+      group_[i] = i % 4 - 1;  // -1 (own noise only), 0, 1, 2
+    }
+    for (int g = 0; g < 3; ++g) {
+      Eigen::Matrix<double, 6, 6> L;
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 6; ++b) L(a, b) = n(rng);
+      L.col(5).setZero();  // rank 5: singular, as a plane's [normal; centre] covariance
+      sigma_.push_back(0.05 * L * L.transpose());
+    }
+  }
+  bool linearize(const State& x, bool, Linearization& out) override {
+    out.columns = {idx::pos, idx::pos + 1, idx::pos + 2, idx::vel, idx::vel + 1, idx::vel + 2};
+    Eigen::Matrix<double, 6, 1> s;
+    s << x.p, x.v;
+    out.residual = z_ - H_ * s;
+    out.jacobian = H_;
+    out.variance = variance_;
+    out.shared_group = group_;
+    out.shared_sensitivity = U_;
+    out.shared_covariance = sigma_;
+    return true;
+  }
+  // The rows' covariance with the shared errors, dense.
+  Eigen::MatrixXd full_covariance() const {
+    Eigen::MatrixXd R = variance_.asDiagonal();
+    for (int i = 0; i < H_.rows(); ++i)
+      for (int j = 0; j < H_.rows(); ++j)
+        if (group_[i] >= 0 && group_[i] == group_[j])
+          R(i, j) += (U_.row(i) * sigma_[group_[i]] * U_.row(j).transpose())(0, 0);
+    return R;
+  }
+  Eigen::MatrixXd H_;
+  Eigen::VectorXd z_, variance_;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> U_;
+  std::vector<int> group_;
+  std::vector<Eigen::Matrix<double, 6, 6>> sigma_;
+};
+
+TEST(IteratedUpdate, SharedErrorsGiveTheUpdateWithTheFullRowCovariance) {
+  std::mt19937 rng(11);
+  SharedErrorModel model(rng);
+  State x;
+  x.p = Eigen::Vector3d(0.1, -0.2, 0.3);
+  Covariance P = Covariance::Identity() * 0.3;
+  P(idx::pos, idx::vel) = P(idx::vel, idx::pos) = 0.1;
+  const State prior = x;
+  const Covariance prior_P = P;
+  const UpdateResult r = iterated_update(x, P, model, IteratedUpdateOptions{});
+  ASSERT_TRUE(r.applied);
+
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(model.H_.rows(), idx::dim);
+  H.middleCols<3>(idx::pos) = model.H_.leftCols<3>();
+  H.middleCols<3>(idx::vel) = model.H_.rightCols<3>();
+  const Eigen::MatrixXd S = H * prior_P * H.transpose() + model.full_covariance();
+  const Eigen::MatrixXd K = prior_P * H.transpose() * S.inverse();
+  Eigen::Matrix<double, 6, 1> s;
+  s << prior.p, prior.v;
+  const ErrorVector dx = K * (model.z_ - model.H_ * s);
+  EXPECT_LT((x.p - (prior.p + dx.segment<3>(idx::pos))).norm(), 1e-9);
+  EXPECT_LT((x.v - (prior.v + dx.segment<3>(idx::vel))).norm(), 1e-9);
+  const Covariance P_expected = (Covariance::Identity() - K * H) * prior_P;
+  EXPECT_LT((P - P_expected).norm(), 1e-9);
+  // And the shared errors matter here: without them the posterior is tighter.
+  SharedErrorModel independent = model;
+  independent.group_.assign(independent.group_.size(), -1);
+  State y = prior;
+  Covariance Py = prior_P;
+  iterated_update(y, Py, independent, IteratedUpdateOptions{});
+  EXPECT_GT((P - Py).norm(), 1e-3);
+}
+
 // Ranges from beacons to three points fixed on the body: nonlinear in position and rotation,
 // and (with three non-collinear points) observable in all six pose degrees of freedom.
 class RangeModel : public MeasurementModel {
