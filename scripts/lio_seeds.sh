@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# LIO ATE of one scenario over several simulator seeds: one seed is one draw of the IMU and
+# LiDAR noise, and on the campus walk the ATE of the same estimator spreads over a factor of 30
+# between draws, so a setting is judged here on the spread, not on seed 1.
+#
+#   scripts/lio_seeds.sh [-b BUILD] [-s SCENARIO] [-n SEEDS] [-o OUT] [-- livgo map --set ...]
+#
+# Per seed k: `livgo simulate --scenario SCENARIO --seed k` (kept in OUT/logs/seed_k and reused
+# by later calls), `livgo map` with GNSS off and the extra `--set` options, then `livgo eval`
+# (SE3 alignment) after adding the scenario's truth.gnss_time_offset_s to the estimate's times
+# (the LIO runs on the recorder's clock). Prints one line per seed and the median, and writes
+# OUT/<tag>/summary.json. Each seed of campus takes about three minutes on two cores.
+set -euo pipefail
+build=build scenario=campus seeds=9 out=lio-seeds
+while getopts "b:s:n:o:" opt; do
+  case $opt in
+    b) build=$OPTARG ;;
+    s) scenario=$OPTARG ;;
+    n) seeds=$OPTARG ;;
+    o) out=$OPTARG ;;
+    *) echo "usage: $0 [-b BUILD] [-s SCENARIO] [-n SEEDS] [-o OUT] [-- --set KEY=VALUE ...]" >&2
+       exit 2 ;;
+  esac
+done
+shift $((OPTIND - 1))
+[ "${1:-}" = "--" ] && shift
+livgo="$build/livgo"
+[ -x "$livgo" ] || { echo "$0: $livgo not found (make build first)" >&2; exit 1; }
+case "$seeds" in ''|*[!0-9]*) echo "$0: -n wants a whole number, got '$seeds'" >&2; exit 2 ;; esac
+
+# The run's name: the settings, so that runs with other settings sit beside it.
+tag=defaults
+[ $# -gt 0 ] && tag=$(printf '%s_' "$@" | tr -c 'A-Za-z0-9._=-' '_' | sed 's/--set_//g; s/_*$//')
+run_dir="$out/$tag"
+mkdir -p "$out/logs" "$run_dir"
+
+for k in $(seq 1 "$seeds"); do
+  log="$out/logs/${scenario}_seed_$k"
+  if [ ! -f "$log/groundtruth.tum" ]; then
+    rm -rf "$log.partial"
+    "$livgo" simulate --scenario "$scenario" --seed "$k" -o "$log.partial" > /dev/null
+    mv "$log.partial" "$log"
+  fi
+  res="$run_dir/seed_$k"
+  rm -rf "$res"
+  "$livgo" map --config "$log/livgo.yaml" --bag "$log/log.bag" -o "$res" \
+    --set gnss.enable=false "$@" > "$run_dir/seed_$k.log" 2>&1 ||
+    { echo "$0: livgo map failed on seed $k, see $run_dir/seed_$k.log" >&2; exit 1; }
+  offset=$(awk '/^truth:/ {t = 1} t && /gnss_time_offset_s:/ {print $2; exit}' "$log/scenario.yaml")
+  awk -v dt="${offset:-0}" '/^#/ {print; next} {$1 = sprintf("%.6f", $1 + dt); print}' \
+    "$res/trajectory_local.tum" > "$res/trajectory_gnss_time.tum"
+  "$livgo" eval --gt "$log/groundtruth.tum" --est "$res/trajectory_gnss_time.tum" \
+    --json "$res/eval.json" > /dev/null 2>> "$run_dir/seed_$k.log"
+done
+
+/usr/bin/python3 - "$run_dir" "$seeds" "$scenario" "$@" <<'EOF'
+import json, statistics, sys
+run_dir, seeds, scenario, settings = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4:]
+ate = [json.load(open(f"{run_dir}/seed_{k}/eval.json"))["ate"]["translation_m"]["rmse"]
+       for k in range(1, seeds + 1)]
+for k, a in enumerate(ate, 1):
+    print(f"seed {k}: ATE {a:.3f} m")
+summary = {"scenario": scenario, "settings": settings, "ate_rmse_m": ate,
+           "median_m": statistics.median(ate), "min_m": min(ate), "max_m": max(ate)}
+print(f"{scenario} {' '.join(settings) or 'defaults'}: median {summary['median_m']:.3f} m, "
+      f"range {summary['min_m']:.3f}-{summary['max_m']:.3f} m over {seeds} seeds")
+json.dump(summary, open(f"{run_dir}/summary.json", "w"), indent=1)
+EOF
