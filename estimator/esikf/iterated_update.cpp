@@ -72,24 +72,28 @@ void subtract_shared_errors(const Linearization& lin, const Eigen::VectorXd& w,
   using Vec6 = Eigen::Matrix<double, 6, 1>;
   const int k = static_cast<int>(lin.columns.size());
   const size_t groups = lin.shared_covariance.size();
-  std::vector<Eigen::MatrixXd> A(groups, Eigen::MatrixXd::Zero(6, k));
+  // Group g's A is rows 6g..6g+5 of one matrix: one allocation for all groups.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(6 * static_cast<Eigen::Index>(groups), k);
   std::vector<Mat6> B(groups, Mat6::Zero());
   std::vector<Vec6> c(groups, Vec6::Zero());
   for (int i = 0; i < lin.rows(); ++i) {
     const int g = lin.shared_group[i];
     if (g < 0 || static_cast<size_t>(g) >= groups) continue;
     const Vec6 u = lin.shared_sensitivity.row(i).transpose() * w[i];
-    A[g].noalias() += u * lin.jacobian.row(i);
+    A.middleRows<6>(6 * g).noalias() += u * lin.jacobian.row(i);
     B[g].noalias() += u * lin.shared_sensitivity.row(i);
     c[g] += u * lin.residual[i];
   }
+  Eigen::MatrixXd MA(6, k);  // reused by every group
   for (size_t g = 0; g < groups; ++g) {
     const Mat6& sigma = lin.shared_covariance[g];
     Mat6 I_plus = sigma * B[g];
     I_plus.diagonal().array() += 1.0;
     const Mat6 M = I_plus.partialPivLu().solve(sigma);
-    HtVH.noalias() -= A[g].transpose() * M * A[g];
-    HtVr.noalias() -= A[g].transpose() * (M * c[g]);
+    const auto A_g = A.middleRows<6>(6 * static_cast<Eigen::Index>(g));
+    MA.noalias() = M * A_g;
+    HtVH.noalias() -= A_g.transpose() * MA;
+    HtVr.noalias() -= A_g.transpose() * (M * c[g]);
   }
   HtVH = 0.5 * (HtVH + HtVH.transpose()).eval();
 }

@@ -95,7 +95,7 @@ void PointToPlaneModel::associate(const esikf::State& x) {
       const Eigen::Matrix3d cov = x.R * covariances_[i] * x.R.transpose() +
                                   Rp_hat * prior_rot_cov_ * Rp_hat.transpose() + prior_pos_cov_;
       if (const auto plane = map_.match(world, cov)) {
-        out.push_back(Match{i, plane->normal, plane->center, plane->covariance, plane->plane_id});
+        out.push_back(Match{i, plane->plane});
       }
     }
   };
@@ -134,34 +134,37 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   const bool shared = options_.shared_plane_errors;
   out.shared_group.clear();
   out.shared_covariance.clear();
-  std::unordered_map<const void*, int> group_of_plane;
+  std::unordered_map<const PlaneFit*, int> group_of_plane;
   if (shared) {
+    group_of_plane.reserve(static_cast<size_t>(m));
     out.shared_group.resize(m);
     out.shared_sensitivity.resize(m, 6);
   }
   for (int k = 0; k < m; ++k) {
     const Match& match = matches_[k];
+    const PlaneFit& plane = *match.plane;
     const Eigen::Vector3d& p = points_[match.point];
     const Eigen::Vector3d world = x.R * p + x.p - x.map_offset;
-    const Eigen::Vector3d& n = match.normal;
-    out.residual[k] = -n.dot(world - match.center);
+    const Eigen::Vector3d& n = plane.normal;
+    out.residual[k] = -n.dot(world - plane.center);
     out.jacobian.block<1, 3>(k, 0) = -n.transpose() * x.R * hat(p);
     out.jacobian.block<1, 3>(k, 3) = n.transpose();
     if (estimate_map_offset_) out.jacobian.block<1, 3>(k, 6) = -n.transpose();
     Eigen::Matrix<double, 1, 6> J_plane;
-    J_plane << (world - match.center).transpose(), -n.transpose();
-    const double point_var = n.dot(x.R * covariances_[match.point] * x.R.transpose() * n);
-    const double plane_var = (J_plane * match.plane_covariance * J_plane.transpose())(0, 0);
+    J_plane << (world - plane.center).transpose(), -n.transpose();
+    double var = n.dot(x.R * covariances_[match.point] * x.R.transpose() * n);
     if (shared) {
+      // The plane's part goes into its group's shared error instead of this row's variance.
       const auto [it, added] =
-          group_of_plane.emplace(match.plane_id, static_cast<int>(out.shared_covariance.size()));
-      if (added) out.shared_covariance.push_back(match.plane_covariance);
+          group_of_plane.emplace(&plane, static_cast<int>(out.shared_covariance.size()));
+      if (added) out.shared_covariance.push_back(plane.covariance);
       out.shared_group[k] = it->second;
       out.shared_sensitivity.row(k) = J_plane;
+    } else {
+      var += (J_plane * plane.covariance * J_plane.transpose())(0, 0);
     }
-    out.variance[k] = std::max(shared ? point_var : point_var + plane_var,
-                               options_.min_variance_m2);
-    if (noise) add_plane_noise_information(match.plane_covariance.topLeftCorner<3, 3>(),
+    out.variance[k] = std::max(var, options_.min_variance_m2);
+    if (noise) add_plane_noise_information(plane.covariance.topLeftCorner<3, 3>(),
                                            out.variance[k], estimate_map_offset_,
                                            out.noise_information);
   }

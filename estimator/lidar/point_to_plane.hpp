@@ -61,12 +61,10 @@ class PointToPlaneModel : public esikf::MeasurementModel {
   size_t matched() const { return matches_.size(); }
 
  private:
+  // The map is not modified during an update, so a match keeps its plane by address.
   struct Match {
     size_t point;
-    Eigen::Vector3d normal;
-    Eigen::Vector3d center;
-    Eigen::Matrix<double, 6, 6> plane_covariance;
-    const void* plane_id;
+    const PlaneFit* plane;
   };
   void associate(const esikf::State& x);
 

@@ -108,7 +108,7 @@ void consider(const PlaneFit& plane, int layer, const Eigen::Vector3d& p,
   best.match.distance = distance;
   best.match.variance = variance;
   best.match.layer = layer;
-  best.match.plane_id = &plane;
+  best.match.plane = &plane;
 }
 
 }  // namespace

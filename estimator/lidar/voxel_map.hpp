@@ -61,6 +61,8 @@ struct MapPoint {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
+struct PlaneFit;
+
 // The plane a query point was matched to.
 struct PlaneMatch {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit
@@ -71,8 +73,9 @@ struct PlaneMatch {
   // Of `distance`: J cov_plane J^T + n^T cov_point n, J = [p - center, -normal]^T (1x6).
   double variance = 0.0;
   int layer = 0;  // octree layer of the matched leaf
-  // Which plane it is (the same for every match to it while the map is not modified).
-  const void* plane_id = nullptr;
+  // The matched plane itself: valid, and the same for every match to it, while the map is not
+  // modified (the update's models keep it instead of a copy and group rows by it).
+  const PlaneFit* plane = nullptr;
 };
 
 // Least-squares plane through points with the first-order covariance of [normal; center].

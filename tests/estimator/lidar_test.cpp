@@ -205,6 +205,48 @@ TEST(PointToPlane, JacobianMatchesNumerical) {
   }
 }
 
+// With shared_plane_errors the rows are the same, grouped by plane: every row of a group has its
+// plane's normal (the position Jacobian), and the plane's part of the independent variance
+// moves into the group's shared error exactly (U_k Sigma_g U_k^T).
+TEST(PointToPlane, SharedPlaneErrorsGroupRowsByPlane) {
+  std::mt19937 rng(8);
+  const VoxelMap map = corner_map(0.01, rng);
+  const std::vector<Eigen::Vector3d> body = corner_scan(1000, rng);
+  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  esikf::State x;
+  x.p = Eigen::Vector3d(0.02, -0.01, 0.01);
+  PointToPlaneOptions shared_options;
+  shared_options.shared_plane_errors = true;
+  const esikf::Covariance P0 = esikf::Covariance::Identity() * 1e-4;
+  PointToPlaneModel independent(map, body, cov, P0, PointToPlaneOptions{}, false);
+  PointToPlaneModel shared(map, body, cov, P0, shared_options, false);
+  esikf::Linearization a, b;
+  ASSERT_TRUE(independent.linearize(x, true, a));
+  ASSERT_TRUE(shared.linearize(x, true, b));
+  EXPECT_FALSE(a.has_shared_errors());
+  ASSERT_TRUE(b.has_shared_errors());
+  ASSERT_EQ(a.rows(), b.rows());
+  EXPECT_EQ(a.residual, b.residual);
+  EXPECT_EQ(a.jacobian, b.jacobian);
+  const int groups = static_cast<int>(b.shared_covariance.size());
+  EXPECT_GT(groups, 10);            // many leaves on three planes
+  EXPECT_LT(groups, b.rows() / 5);  // and many rows per leaf
+  std::vector<int> first_row(groups, -1);
+  for (int k = 0; k < b.rows(); ++k) {
+    const int g = b.shared_group[k];
+    ASSERT_GE(g, 0);
+    ASSERT_LT(g, groups);
+    if (first_row[g] < 0) first_row[g] = k;
+    EXPECT_EQ((b.jacobian.block<1, 3>(k, 3) - b.jacobian.block<1, 3>(first_row[g], 3)).norm(), 0.0)
+        << k;
+    const auto u = b.shared_sensitivity.row(k);
+    const double plane_part = (u * b.shared_covariance[g] * u.transpose())(0, 0);
+    EXPECT_GT(plane_part, 0.0);
+    EXPECT_NEAR(a.variance[k], b.variance[k] + plane_part, 1e-12 * a.variance[k] + 1e-15) << k;
+  }
+  for (int g = 0; g < groups; ++g) EXPECT_GE(first_row[g], 0) << "group " << g << " unused";
+}
+
 // The weak-direction rule must drop the same pose directions with the offset's columns as
 // without them (plus the offset's own null space): on a bare floor the horizontal position is
 // weak; with the offset held (tiny prior) the update lands where the 6-column one does.
