@@ -102,9 +102,6 @@ void consider(const PlaneFit& plane, int layer, const Eigen::Vector3d& p,
   const double likelihood = std::exp(-0.5 * distance * distance / variance) / sigma;
   if (likelihood <= best.likelihood) return;
   best.likelihood = likelihood;
-  best.match.normal = plane.normal;
-  best.match.center = plane.center;
-  best.match.covariance = plane.covariance;
   best.match.distance = distance;
   best.match.variance = variance;
   best.match.layer = layer;

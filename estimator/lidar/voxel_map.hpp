@@ -61,23 +61,6 @@ struct MapPoint {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
-struct PlaneFit;
-
-// The plane a query point was matched to.
-struct PlaneMatch {
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();   // plane point (mean of the voxel's points)
-  Eigen::Matrix<double, 6, 6> covariance =            // of [normal; center]
-      Eigen::Matrix<double, 6, 6>::Zero();
-  double distance = 0.0;  // signed point-to-plane distance normal.dot(p - center)
-  // Of `distance`: J cov_plane J^T + n^T cov_point n, J = [p - center, -normal]^T (1x6).
-  double variance = 0.0;
-  int layer = 0;  // octree layer of the matched leaf
-  // The matched plane itself: valid, and the same for every match to it, while the map is not
-  // modified (the update's models keep it instead of a copy and group rows by it).
-  const PlaneFit* plane = nullptr;
-};
-
 // Least-squares plane through points with the first-order covariance of [normal; center].
 struct PlaneFit {
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // eigenvector of the smallest eigenvalue
@@ -88,6 +71,17 @@ struct PlaneFit {
   // False for fewer than 3 points or when the two smallest eigenvalues coincide (a line or a
   // single point: the normal is undefined and its covariance would divide by zero).
   bool valid = false;
+};
+
+// The plane a query point was matched to.
+struct PlaneMatch {
+  // The plane itself (its normal, centre and [normal; centre] covariance): valid, and the same
+  // for every match to it, while the map is not modified.
+  const PlaneFit* plane = nullptr;
+  double distance = 0.0;  // signed point-to-plane distance normal.dot(p - center)
+  // Of `distance`: J cov_plane J^T + n^T cov_point n, J = [p - center, -normal]^T (1x6).
+  double variance = 0.0;
+  int layer = 0;  // octree layer of the matched leaf
 };
 
 // The VoxelMap paper's plane fit: scatter A = 1/N sum (p_i - q)(p_i - q)^T, normal = eigenvector

@@ -68,12 +68,13 @@ TEST(VoxelMap, NoisyPlaneMatchesTrueDistanceAndNormal) {
       const Eigen::Vector3d q = plane.at(cx + jitter(rng), cy + jitter(rng)) + offset * plane.normal;
       const auto m = map.match(q, isotropic(sigma));
       ASSERT_TRUE(m.has_value()) << q.transpose();
+      ASSERT_NE(m->plane, nullptr);
       ++matched;
-      const double sign = m->normal.dot(plane.normal) > 0.0 ? 1.0 : -1.0;
+      const double sign = m->plane->normal.dot(plane.normal) > 0.0 ? 1.0 : -1.0;
       EXPECT_NEAR(sign * m->distance, offset, 1e-3) << q.transpose();
-      EXPECT_LT(angle_deg(m->normal, plane.normal), 1.0);
-      EXPECT_NEAR(m->normal.norm(), 1.0, 1e-12);
-      EXPECT_NEAR(m->distance, m->normal.dot(q - m->center), 1e-12);
+      EXPECT_LT(angle_deg(m->plane->normal, plane.normal), 1.0);
+      EXPECT_NEAR(m->plane->normal.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(m->distance, m->plane->normal.dot(q - m->plane->center), 1e-12);
       EXPECT_GT(m->variance, sigma * sigma);  // at least the query point's own variance
       EXPECT_EQ(m->layer, 0);                 // a plane never splits
     }
@@ -127,14 +128,14 @@ TEST(VoxelMap, OctreeSplitSeparatesWallAndFloor) {
     for (const double z : {0.6, 0.8, 0.1}) {  // z = 0.1: the layer-2 cell next to the corner
       const auto m = map.match({0.3 + off, y, z}, isotropic(sigma));
       ASSERT_TRUE(m.has_value()) << "wall y=" << y << " z=" << z;
-      EXPECT_LT(angle_deg(m->normal, Eigen::Vector3d::UnitX()), 2.0);
+      EXPECT_LT(angle_deg(m->plane->normal, Eigen::Vector3d::UnitX()), 2.0);
       EXPECT_NEAR(std::fabs(m->distance), off, 1e-3);
       EXPECT_EQ(m->layer, z < 0.25 ? 2 : 1);
     }
     for (const double x : {0.6, 0.8, 0.1}) {
       const auto m = map.match({x, y, 0.3 + off}, isotropic(sigma));
       ASSERT_TRUE(m.has_value()) << "floor x=" << x << " y=" << y;
-      EXPECT_LT(angle_deg(m->normal, Eigen::Vector3d::UnitZ()), 2.0);
+      EXPECT_LT(angle_deg(m->plane->normal, Eigen::Vector3d::UnitZ()), 2.0);
       EXPECT_NEAR(std::fabs(m->distance), off, 1e-3);
       EXPECT_EQ(m->layer, x < 0.25 ? 2 : 1);
     }
@@ -179,8 +180,8 @@ int corner_chamfer_matches(double layer_scale) {
       for (const Eigen::Vector3d& q : {Eigen::Vector3d(edge, y, edge + d),
                                        Eigen::Vector3d(edge + d, y, edge)}) {
         const auto m = map.match(q, isotropic(sigma));
-        if (m && angle_deg(m->normal, Eigen::Vector3d::UnitX()) > 20.0 &&
-            angle_deg(m->normal, Eigen::Vector3d::UnitZ()) > 20.0) {
+        if (m && angle_deg(m->plane->normal, Eigen::Vector3d::UnitX()) > 20.0 &&
+            angle_deg(m->plane->normal, Eigen::Vector3d::UnitZ()) > 20.0) {
           ++chamfers;
         }
       }
@@ -376,7 +377,7 @@ TEST(VoxelMap, MatchLooksAcrossANearFace) {
   // Root [1, 2) is empty; from within a quarter voxel of its face the plane next door is used.
   const auto near = map.match({1.1, 0.5, 0.501}, cov);
   ASSERT_TRUE(near.has_value());
-  EXPECT_LT(angle_deg(near->normal, Eigen::Vector3d::UnitZ()), 2.0);
+  EXPECT_LT(angle_deg(near->plane->normal, Eigen::Vector3d::UnitZ()), 2.0);
   EXPECT_FALSE(map.match({1.3, 0.5, 0.501}, cov).has_value());   // farther than a quarter
   EXPECT_TRUE(map.match({0.5, -0.1, 0.501}, cov).has_value());   // same across the y face
   EXPECT_FALSE(map.match({0.5, 0.5, 1.1}, cov).has_value());     // and z, but off the plane
@@ -386,7 +387,7 @@ TEST(VoxelMap, MatchLooksAcrossANearFace) {
   EXPECT_EQ(map.root_voxel_count(), 2u);
   const auto negative = map.match({-0.5, -0.5, -0.499}, cov);
   ASSERT_TRUE(negative.has_value());
-  EXPECT_NEAR(negative->center.z(), -0.5, 0.002);
+  EXPECT_NEAR(negative->plane->center.z(), -0.5, 0.002);
   // Truncation toward zero would make (-1, 1) a single voxel.
   map.insert(floor_patch({-0.4, 5.01, 5.5}, 0.8, 100, rng));
   EXPECT_EQ(map.root_voxel_count(), 4u);
@@ -403,13 +404,13 @@ TEST(VoxelMap, FaceNeighboursCanBeOnlyAFallback) {
   // The own root has an acceptable plane: it is used, although the neighbour's fits better.
   const auto m = map.match({1.1, 0.5, 0.501}, isotropic(0.02));
   ASSERT_TRUE(m.has_value());
-  EXPECT_NEAR(m->center.z(), 0.52, 0.002);
+  EXPECT_NEAR(m->plane->center.z(), 0.52, 0.002);
   // Without a plane in the own root, the neighbour's is found.
   VoxelMap lone(o);
   lone.insert(floor_patch({0.01, 0.01, 0.5}, 0.98, 400, rng));
   const auto fallback = lone.match({1.1, 0.5, 0.501}, isotropic(0.02));
   ASSERT_TRUE(fallback.has_value());
-  EXPECT_NEAR(fallback->center.z(), 0.5, 0.002);
+  EXPECT_NEAR(fallback->plane->center.z(), 0.5, 0.002);
 }
 
 TEST(VoxelMap, MatchPicksTheMostLikelyPlane) {
@@ -425,12 +426,12 @@ TEST(VoxelMap, MatchPicksTheMostLikelyPlane) {
   // (searched first) but 1 mm from the lower plane.
   const auto m = map.match({1.1, 0.5, 0.501}, isotropic(0.02));
   ASSERT_TRUE(m.has_value());
-  EXPECT_NEAR(m->center.z(), 0.5, 0.002);
+  EXPECT_NEAR(m->plane->center.z(), 0.5, 0.002);
   EXPECT_NEAR(std::fabs(m->distance), 0.001, 0.001);
   // The own voxel's plane wins where it is the closer one.
   const auto own = map.match({1.1, 0.5, 0.519}, isotropic(0.02));
   ASSERT_TRUE(own.has_value());
-  EXPECT_NEAR(own->center.z(), 0.52, 0.002);
+  EXPECT_NEAR(own->plane->center.z(), 0.52, 0.002);
 }
 
 TEST(VoxelMap, MatchStaysWithinThePlanesExtent) {
