@@ -75,7 +75,8 @@ class FrameTable {
             "lambda_max_position,"
             "preprocess_ms,propagate_ms,undistort_ms,update_ms,map_ms,total_ms,reason,"
             "gyro_bias_x,gyro_bias_y,gyro_bias_z,accel_bias_x,accel_bias_y,accel_bias_z,"
-            "speed_mps,velocity_x,velocity_y,velocity_z,gravity_x,gravity_y,gravity_z\n";
+            "speed_mps,velocity_x,velocity_y,velocity_z,gravity_x,gravity_y,gravity_z,"
+            "accel_bias_sigma_x,accel_bias_sigma_y,accel_bias_sigma_z\n";
     out_.setf(std::ios::fixed);
   }
   void add(const FrameResult& r) {
@@ -94,7 +95,12 @@ class FrameTable {
     out_ << ',' << x.gyro_bias.x() << ',' << x.gyro_bias.y() << ',' << x.gyro_bias.z() << ','
          << x.accel_bias.x() << ',' << x.accel_bias.y() << ',' << x.accel_bias.z() << ','
          << x.v.norm() << ',' << x.v.x() << ',' << x.v.y() << ',' << x.v.z() << ','
-         << x.gravity.x() << ',' << x.gravity.y() << ',' << x.gravity.z() << "\n";
+         << x.gravity.x() << ',' << x.gravity.y() << ',' << x.gravity.z();
+    // How sure the filter is of its bias: a bias it is wrongly sure of is how a walk drifts.
+    const auto bias_var = r.covariance.diagonal().segment<3>(esikf::idx::accel_bias);
+    out_ << ',' << std::sqrt(std::max(0.0, bias_var.x())) << ','
+         << std::sqrt(std::max(0.0, bias_var.y())) << ',' << std::sqrt(std::max(0.0, bias_var.z()))
+         << "\n";
   }
   void close(const std::string& path) {
     out_.close();

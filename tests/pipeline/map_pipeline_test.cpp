@@ -93,21 +93,36 @@ TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
     EXPECT_GT(rows.back().t - rows.front().t, 10.0);
   }
   {
-    // frames.csv: the velocity and gravity in G per frame (for finding where a run drifted).
+    // frames.csv: the velocity, gravity and accelerometer bias sigma in G per frame (for
+    // finding where a run drifted), read by column name.
     std::ifstream csv(out / "frames.csv");
     std::string header, line, last;
     std::getline(csv, header);
     while (std::getline(csv, line)) last = line;
-    ASSERT_NE(header.find(",velocity_x,velocity_y,velocity_z,gravity_x,gravity_y,gravity_z"),
-              std::string::npos) << header;
-    std::vector<double> tail;
-    std::stringstream fields(last);
-    for (std::string f; std::getline(fields, f, ',');) tail.push_back(std::atof(f.c_str()));
-    ASSERT_GE(tail.size(), 7u);
-    const double* v = &tail[tail.size() - 6];
-    const double speed = tail[tail.size() - 7];
-    EXPECT_NEAR(std::hypot(v[0], v[1], v[2]), speed, 1e-5) << last;
-    EXPECT_NEAR(std::hypot(v[3], v[4], v[5]), 9.81, 1e-3) << last;
+    auto split = [](const std::string& text) {
+      std::vector<std::string> fields;
+      std::stringstream in(text);
+      for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+      return fields;
+    };
+    const std::vector<std::string> names = split(header), values = split(last);
+    ASSERT_EQ(names.size(), values.size()) << header << "\n" << last;
+    auto column = [&](const std::string& name) {
+      const auto it = std::find(names.begin(), names.end(), name);
+      EXPECT_NE(it, names.end()) << name << " not in " << header;
+      return it == names.end() ? std::nan("")
+                               : std::atof(values[static_cast<size_t>(it - names.begin())].c_str());
+    };
+    const double speed = column("speed_mps");
+    EXPECT_NEAR(std::hypot(column("velocity_x"), column("velocity_y"), column("velocity_z")), speed,
+                1e-5) << last;
+    EXPECT_NEAR(std::hypot(column("gravity_x"), column("gravity_y"), column("gravity_z")), 9.81,
+                1e-3) << last;
+    for (const char* axis : {"x", "y", "z"}) {
+      const double sigma = column(std::string("accel_bias_sigma_") + axis);
+      EXPECT_GT(sigma, 0.0) << last;
+      EXPECT_LT(sigma, 0.1) << last;  // the prior is 0.01 m/s^2 and the bias only walks from it
+    }
   }
   const std::string run_log = [&] {
     std::ifstream in(out / "run.log");
