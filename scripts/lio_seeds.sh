@@ -3,22 +3,23 @@
 # LiDAR noise, and on the campus walk the ATE of the same estimator spreads over a factor of 30
 # between draws, so a setting is judged here on the spread, not on seed 1.
 #
-#   scripts/lio_seeds.sh [-b BUILD] [-s SCENARIO] [-n SEEDS] [-o OUT] [-- livgo map --set ...]
+#   scripts/lio_seeds.sh [-b BUILD] [-s SCENARIO] [-f FIRST] [-n SEEDS] [-o OUT] [-- livgo map --set ...]
 #
-# Per seed k: `livgo simulate --scenario SCENARIO --seed k` (kept in OUT/logs/seed_k and reused
+# Seeds FIRST..FIRST+SEEDS-1 (default 1..9). Per seed k: `livgo simulate --scenario SCENARIO --seed k` (kept in OUT/logs/seed_k and reused
 # by later calls), `livgo map` with GNSS off and the extra `--set` options, then `livgo eval`
 # (SE3 alignment) after adding the scenario's truth.gnss_time_offset_s to the estimate's times
 # (the LIO runs on the recorder's clock). Prints one line per seed and the median, and writes
 # OUT/<tag>/summary.json. Each seed of campus takes about three minutes on two cores.
 set -euo pipefail
-build=build scenario=campus seeds=9 out=lio-seeds
-while getopts "b:s:n:o:" opt; do
+build=build scenario=campus first=1 seeds=9 out=lio-seeds
+while getopts "b:s:f:n:o:" opt; do
   case $opt in
     b) build=$OPTARG ;;
     s) scenario=$OPTARG ;;
+    f) first=$OPTARG ;;
     n) seeds=$OPTARG ;;
     o) out=$OPTARG ;;
-    *) echo "usage: $0 [-b BUILD] [-s SCENARIO] [-n SEEDS] [-o OUT] [-- --set KEY=VALUE ...]" >&2
+    *) echo "usage: $0 [-b BUILD] [-s SCENARIO] [-f FIRST] [-n SEEDS] [-o OUT] [-- --set KEY=VALUE ...]" >&2
        exit 2 ;;
   esac
 done
@@ -26,7 +27,10 @@ shift $((OPTIND - 1))
 [ "${1:-}" = "--" ] && shift
 livgo="$build/livgo"
 [ -x "$livgo" ] || { echo "$0: $livgo not found (make build first)" >&2; exit 1; }
-case "$seeds" in ''|*[!0-9]*) echo "$0: -n wants a whole number, got '$seeds'" >&2; exit 2 ;; esac
+for n in "$first" "$seeds"; do
+  case "$n" in ''|*[!0-9]*) echo "$0: -f and -n want whole numbers, got '$n'" >&2; exit 2 ;; esac
+done
+last=$((first + seeds - 1))
 
 # The run's name: the settings, so that runs with other settings sit beside it.
 tag=defaults
@@ -34,7 +38,7 @@ tag=defaults
 run_dir="$out/$tag"
 mkdir -p "$out/logs" "$run_dir"
 
-for k in $(seq 1 "$seeds"); do
+for k in $(seq "$first" "$last"); do
   log="$out/logs/${scenario}_seed_$k"
   if [ ! -f "$log/groundtruth.tum" ]; then
     rm -rf "$log.partial"
@@ -53,16 +57,18 @@ for k in $(seq 1 "$seeds"); do
     --json "$res/eval.json" > /dev/null 2>> "$run_dir/seed_$k.log"
 done
 
-/usr/bin/python3 - "$run_dir" "$seeds" "$scenario" "$@" <<'EOF'
+/usr/bin/python3 - "$run_dir" "$first" "$seeds" "$scenario" "$@" <<'EOF'
 import json, statistics, sys
-run_dir, seeds, scenario, settings = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4:]
+run_dir, first, seeds, scenario = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+settings = sys.argv[5:]
 ate = [json.load(open(f"{run_dir}/seed_{k}/eval.json"))["ate"]["translation_m"]["rmse"]
-       for k in range(1, seeds + 1)]
-for k, a in enumerate(ate, 1):
+       for k in range(first, first + seeds)]
+for k, a in enumerate(ate, first):
     print(f"seed {k}: ATE {a:.3f} m")
-summary = {"scenario": scenario, "settings": settings, "ate_rmse_m": ate,
+summary = {"scenario": scenario, "settings": settings, "seeds": list(range(first, first + seeds)),
+           "ate_rmse_m": ate,
            "median_m": statistics.median(ate), "min_m": min(ate), "max_m": max(ate)}
 print(f"{scenario} {' '.join(settings) or 'defaults'}: median {summary['median_m']:.3f} m, "
-      f"range {summary['min_m']:.3f}-{summary['max_m']:.3f} m over {seeds} seeds")
+      f"range {summary['min_m']:.3f}-{summary['max_m']:.3f} m over seeds {first}-{first + seeds - 1}")
 json.dump(summary, open(f"{run_dir}/summary.json", "w"), indent=1)
 EOF
