@@ -500,6 +500,8 @@ void Estimator::process_scan(const LidarScan& scan) {
   } else {
     const Snapshot prior = snapshot();
     lidar::PointToPlaneOptions update_options = options_.lidar_update;
+    update_options.min_information =
+        lidar::weak_direction_floor(update_options, last_degeneracy_.smoothed_position);
     if (gnss_ && gnss_->georeferenced()) {
       update_options.min_information =
           std::max(update_options.min_information, gnss_->options().lidar_min_information);

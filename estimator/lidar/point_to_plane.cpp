@@ -19,6 +19,9 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
   s.field("min_variance_m2", min_variance_m2, "floor of a point-to-plane residual variance");
   s.field("min_information", min_information,
           "pose directions with less scan information than this (m^-2) follow the IMU, 0: off");
+  s.field("weak_floor_hysteresis", weak_floor_hysteresis,
+          "while the smoothed position information is below min_information times this, the "
+          "floor is that many times higher (1: off)");
   s.field("plane_noise_factor", plane_noise_factor,
           "position directions with less information than this times the planes' normal "
           "noise alone gives follow the IMU, 0: off");
@@ -41,6 +44,14 @@ std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vect
     out.push_back(imu_R_lidar * c * imu_R_lidar.transpose());
   }
   return out;
+}
+
+double weak_direction_floor(const PointToPlaneOptions& options,
+                            double smoothed_position_information) {
+  const double factor = std::max(1.0, options.weak_floor_hysteresis);
+  return smoothed_position_information < factor * options.min_information
+             ? factor * options.min_information
+             : options.min_information;
 }
 
 void add_plane_noise_information(const Eigen::Matrix3d& normal_covariance, double variance,

@@ -253,6 +253,20 @@ TEST(PointToPlane, SharedPlaneErrorsGroupRowsByPlane) {
 // A row's noise information: its normal covariance over its variance on the position block
 // (rotation untouched), the map offset seeing it with the opposite sign, and a normal worse
 // than a radian counted as a random direction (trace 1).
+TEST(PointToPlane, WeakDirectionFloorIsRaisedWhileTheRecentFramesWereWeak) {
+  PointToPlaneOptions o;
+  o.min_information = 1000.0;
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 10.0), 1000.0);  // hysteresis off by default
+  o.weak_floor_hysteresis = 3.0;
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 0.0), 3000.0);     // no frame yet
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 1500.0), 3000.0);  // a corridor's axis flickering
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 2999.0), 3000.0);
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 3000.0), 1000.0);  // structure is back
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 1e6), 1000.0);
+  o.weak_floor_hysteresis = 0.5;  // below 1 means off, never a lower floor
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 10.0), 1000.0);
+}
+
 TEST(PointToPlane, PlaneNoiseInformationIsTheNormalErrorOverTheVariance) {
   Eigen::MatrixXd info = Eigen::MatrixXd::Zero(9, 9);
   const Eigen::Matrix3d small = Eigen::Vector3d(1e-4, 4e-4, 0).asDiagonal();
