@@ -20,8 +20,8 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
   s.field("min_information", min_information,
           "pose directions with less scan information than this (m^-2) follow the IMU, 0: off");
   s.field("weak_floor_hysteresis", weak_floor_hysteresis,
-          "while the smoothed position information is below min_information times this, the "
-          "floor is that many times higher (1: off)");
+          "once the smoothed position information fell below min_information, the floor is "
+          "this many times higher until the information is above it again (1: off)");
   s.field("plane_noise_factor", plane_noise_factor,
           "position directions with less information than this times the planes' normal "
           "noise alone gives follow the IMU, 0: off");
@@ -46,12 +46,18 @@ std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vect
   return out;
 }
 
-double weak_direction_floor(const PointToPlaneOptions& options,
-                            double smoothed_position_information) {
+bool weak_floor_raised(const PointToPlaneOptions& options, bool raised_before,
+                       double smoothed_position_information) {
   const double factor = std::max(1.0, options.weak_floor_hysteresis);
-  return smoothed_position_information < factor * options.min_information
-             ? factor * options.min_information
-             : options.min_information;
+  if (factor <= 1.0) return false;
+  if (smoothed_position_information < options.min_information) return true;
+  if (smoothed_position_information >= factor * options.min_information) return false;
+  return raised_before;
+}
+
+double weak_direction_floor(const PointToPlaneOptions& options, bool raised) {
+  return raised ? std::max(1.0, options.weak_floor_hysteresis) * options.min_information
+                : options.min_information;
 }
 
 void add_plane_noise_information(const Eigen::Matrix3d& normal_covariance, double variance,

@@ -24,10 +24,11 @@ struct PointToPlaneOptions {
   // the simulator's flat `open` ground the horizontal information is 1-300 m^-2 and pure
   // artefact; well-structured frames have 1e4-1e6 in every direction.
   double min_information = 1000.0;
-  // While the recent frames' smoothed position information (DegeneracyMeasure) is below
-  // min_information times this, the floor is that much higher: a direction that has just
-  // been weak and comes back marginally above the floor is its planes' noise, not structure
-  // (a corridor's axis flickers between 600 and 1800 m^-2). 1: off.
+  // Hysteresis of that floor: once the recent frames' smoothed position information
+  // (DegeneracyMeasure) has fallen below min_information, the floor is this many times higher
+  // until the smoothed information is above the higher floor again. A direction that has just
+  // been weak and comes back marginally above the floor is its planes' noise, not structure (a
+  // corridor's axis flickers between 600 and 1800 m^-2). 1: off.
   double weak_floor_hysteresis = 1.0;
   double rotation_scale_m = 10.0;
   // Position directions with less information than this many times what the planes' normal
@@ -46,10 +47,12 @@ struct PointToPlaneOptions {
   void bind(ConfigSection& s);
 };
 
-// The weak-direction floor (min_information) for a frame whose preceding frames had this
-// smoothed position information (DegeneracyMeasure::smoothed_position), with the
-// weak_floor_hysteresis applied.
-double weak_direction_floor(const PointToPlaneOptions& options, double smoothed_position_information);
+// The weak-direction hysteresis (PointToPlaneOptions::weak_floor_hysteresis): whether the
+// raised floor holds after a frame whose smoothed position information was this, given whether
+// it held before; and the floor a frame uses.
+bool weak_floor_raised(const PointToPlaneOptions& options, bool raised_before,
+                       double smoothed_position_information);
+double weak_direction_floor(const PointToPlaneOptions& options, bool raised);
 
 // Adds one row's share of Linearization::noise_information over the model's columns
 // (rotation, position[, map offset]): the information its plane's normal error alone gives.

@@ -253,18 +253,25 @@ TEST(PointToPlane, SharedPlaneErrorsGroupRowsByPlane) {
 // A row's noise information: its normal covariance over its variance on the position block
 // (rotation untouched), the map offset seeing it with the opposite sign, and a normal worse
 // than a radian counted as a random direction (trace 1).
-TEST(PointToPlane, WeakDirectionFloorIsRaisedWhileTheRecentFramesWereWeak) {
+TEST(PointToPlane, WeakDirectionFloorHasHysteresis) {
   PointToPlaneOptions o;
   o.min_information = 1000.0;
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 10.0), 1000.0);  // hysteresis off by default
+  EXPECT_FALSE(weak_floor_raised(o, false, 10.0));  // off by default
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, false), 1000.0);
   o.weak_floor_hysteresis = 3.0;
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 0.0), 3000.0);     // no frame yet
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 1500.0), 3000.0);  // a corridor's axis flickering
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 2999.0), 3000.0);
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 3000.0), 1000.0);  // structure is back
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 1e6), 1000.0);
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, false), 1000.0);
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, true), 3000.0);
+  // A young map's first frames (weak, never fallen from structure) keep the plain floor only
+  // until the information first drops below it.
+  EXPECT_FALSE(weak_floor_raised(o, false, 1500.0));
+  EXPECT_TRUE(weak_floor_raised(o, false, 900.0));   // a corridor: below the floor
+  EXPECT_TRUE(weak_floor_raised(o, true, 1800.0));   // flickering back above it: still raised
+  EXPECT_TRUE(weak_floor_raised(o, true, 2999.0));
+  EXPECT_FALSE(weak_floor_raised(o, true, 3000.0));  // structure is back
+  EXPECT_FALSE(weak_floor_raised(o, false, 1e6));
   o.weak_floor_hysteresis = 0.5;  // below 1 means off, never a lower floor
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, 10.0), 1000.0);
+  EXPECT_FALSE(weak_floor_raised(o, true, 10.0));
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, true), 1000.0);
 }
 
 TEST(PointToPlane, PlaneNoiseInformationIsTheNormalErrorOverTheVariance) {
