@@ -501,7 +501,7 @@ void Estimator::process_scan(const LidarScan& scan) {
     const Snapshot prior = snapshot();
     lidar::PointToPlaneOptions update_options = options_.lidar_update;
     update_options.min_information =
-        lidar::weak_direction_floor(update_options, weak_floor_raised_);
+        lidar::weak_direction_floor(update_options, weak_floor_);
     if (gnss_ && gnss_->georeferenced()) {
       update_options.min_information =
           std::max(update_options.min_information, gnss_->options().lidar_min_information);
@@ -527,8 +527,8 @@ void Estimator::process_scan(const LidarScan& scan) {
     r.degeneracy = degeneracy_.add(r.status == FrameStatus::ok ? u.information
                                                                : esikf::Covariance::Zero());
     last_degeneracy_ = r.degeneracy;
-    weak_floor_raised_ = lidar::weak_floor_raised(options_.lidar_update, weak_floor_raised_,
-                                                  r.degeneracy.smoothed_position);
+    weak_floor_ = lidar::next_weak_floor_state(options_.lidar_update, weak_floor_,
+                                               r.degeneracy.smoothed_position);
     if (map_offset_estimated()) {
       set_map_offset_walk();
       // The map this frame lays (below) is placed at the pose along its weak directions.

@@ -248,7 +248,7 @@ class Estimator {
   std::deque<GnssEpoch> gnss_epochs_;  // after the georeference, waiting for IMU
   std::deque<fusion::GnssEpochReport> gnss_reports_;
   lidar::DegeneracyMeasure last_degeneracy_;
-  bool weak_floor_raised_ = false;  // lidar_update.weak_floor_hysteresis's state
+  lidar::WeakFloorState weak_floor_;  // lidar_update.weak_floor_hysteresis's state
   std::deque<FrameResult> results_;
   std::vector<std::string> events_;
   std::map<std::string, size_t> drops_;

@@ -21,11 +21,3 @@ gnss:
 # height moves with the trajectory). Open field: 0.40 / 0.150 -> 0.39 / 0.151 m.
 smoother:
   enable: true
-# Inside a corridor the LiDAR's information along the axis flickers around the weak-direction
-# floor (600-1800 m^-2 against 1000) on the planes' fit noise alone, and each frame above the
-# floor pulls the pose toward the map it just laid. While the last frames were weak, the
-# floor is three times higher. LIO only, simulated campus walk, median ATE over seeds 10-18
-# (seeds no setting was chosen on; `scripts/lio_seeds.sh -f 10`): 1.75 -> 0.70 m; seeds 1-9:
-# 0.52 -> 0.70 m (seed 1: 0.35 -> 0.60).
-lidar_update:
-  weak_floor_hysteresis: 3

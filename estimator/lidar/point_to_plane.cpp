@@ -46,18 +46,18 @@ std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vect
   return out;
 }
 
-bool weak_floor_raised(const PointToPlaneOptions& options, bool raised_before,
-                       double smoothed_position_information) {
+WeakFloorState next_weak_floor_state(const PointToPlaneOptions& options, WeakFloorState state,
+                                     double smoothed_position_information) {
   const double factor = std::max(1.0, options.weak_floor_hysteresis);
-  if (factor <= 1.0) return false;
-  if (smoothed_position_information < options.min_information) return true;
-  if (smoothed_position_information >= factor * options.min_information) return false;
-  return raised_before;
+  if (factor <= 1.0) return {};
+  if (smoothed_position_information >= factor * options.min_information) return {true, false};
+  if (state.armed && smoothed_position_information < options.min_information) state.raised = true;
+  return state;
 }
 
-double weak_direction_floor(const PointToPlaneOptions& options, bool raised) {
-  return raised ? std::max(1.0, options.weak_floor_hysteresis) * options.min_information
-                : options.min_information;
+double weak_direction_floor(const PointToPlaneOptions& options, const WeakFloorState& state) {
+  return state.raised ? std::max(1.0, options.weak_floor_hysteresis) * options.min_information
+                      : options.min_information;
 }
 
 void add_plane_noise_information(const Eigen::Matrix3d& normal_covariance, double variance,

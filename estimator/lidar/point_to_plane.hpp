@@ -25,10 +25,12 @@ struct PointToPlaneOptions {
   // artefact; well-structured frames have 1e4-1e6 in every direction.
   double min_information = 1000.0;
   // Hysteresis of that floor: once the recent frames' smoothed position information
-  // (DegeneracyMeasure) has fallen below min_information, the floor is this many times higher
+  // (DegeneracyMeasure) has fallen below min_information after having been above this many
+  // times it (see WeakFloorState), the floor is this many times higher
   // until the smoothed information is above the higher floor again. A direction that has just
   // been weak and comes back marginally above the floor is its planes' noise, not structure (a
-  // corridor's axis flickers between 600 and 1800 m^-2). 1: off.
+  // corridor's axis flickers between 600 and 1800 m^-2). 1: off. Off: campus LIO median ATE
+  // over seeds 1-18 1.30 m off, 1.11 m at 3 (README, "Seeds no setting was chosen on").
   double weak_floor_hysteresis = 1.0;
   double rotation_scale_m = 10.0;
   // Position directions with less information than this many times what the planes' normal
@@ -47,12 +49,17 @@ struct PointToPlaneOptions {
   void bind(ConfigSection& s);
 };
 
-// The weak-direction hysteresis (PointToPlaneOptions::weak_floor_hysteresis): whether the
-// raised floor holds after a frame whose smoothed position information was this, given whether
-// it held before; and the floor a frame uses.
-bool weak_floor_raised(const PointToPlaneOptions& options, bool raised_before,
-                       double smoothed_position_information);
-double weak_direction_floor(const PointToPlaneOptions& options, bool raised);
+// The weak-direction hysteresis (PointToPlaneOptions::weak_floor_hysteresis). It arms once
+// the smoothed position information has reached the raised floor (a young map's first frames,
+// weak because the map is, are left alone); armed, the raised floor holds from a frame below
+// min_information until one at or above the raised floor.
+struct WeakFloorState {
+  bool armed = false;
+  bool raised = false;
+};
+WeakFloorState next_weak_floor_state(const PointToPlaneOptions& options, WeakFloorState state,
+                                     double smoothed_position_information);
+double weak_direction_floor(const PointToPlaneOptions& options, const WeakFloorState& state);
 
 // Adds one row's share of Linearization::noise_information over the model's columns
 // (rotation, position[, map offset]): the information its plane's normal error alone gives.

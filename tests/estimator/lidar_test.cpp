@@ -256,22 +256,36 @@ TEST(PointToPlane, SharedPlaneErrorsGroupRowsByPlane) {
 TEST(PointToPlane, WeakDirectionFloorHasHysteresis) {
   PointToPlaneOptions o;
   o.min_information = 1000.0;
-  EXPECT_FALSE(weak_floor_raised(o, false, 10.0));  // off by default
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, false), 1000.0);
+  auto step = [&](WeakFloorState s, double information) {
+    return next_weak_floor_state(o, s, information);
+  };
+  EXPECT_FALSE(step({}, 1e6).armed);  // off by default
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, {true, true}), 1000.0);
   o.weak_floor_hysteresis = 3.0;
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, false), 1000.0);
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, true), 3000.0);
-  // A young map's first frames (weak, never fallen from structure) keep the plain floor only
-  // until the information first drops below it.
-  EXPECT_FALSE(weak_floor_raised(o, false, 1500.0));
-  EXPECT_TRUE(weak_floor_raised(o, false, 900.0));   // a corridor: below the floor
-  EXPECT_TRUE(weak_floor_raised(o, true, 1800.0));   // flickering back above it: still raised
-  EXPECT_TRUE(weak_floor_raised(o, true, 2999.0));
-  EXPECT_FALSE(weak_floor_raised(o, true, 3000.0));  // structure is back
-  EXPECT_FALSE(weak_floor_raised(o, false, 1e6));
+  // A young map's first frames are weak because the map is: the rule is not armed yet.
+  WeakFloorState s = step({}, 400.0);
+  EXPECT_FALSE(s.raised);
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, s), 1000.0);
+  s = step(s, 2500.0);
+  EXPECT_FALSE(s.armed);
+  s = step(s, 3000.0);  // structure seen: armed
+  EXPECT_TRUE(s.armed);
+  EXPECT_FALSE(s.raised);
+  s = step(s, 1500.0);  // falling toward a corridor: still the plain floor
+  EXPECT_FALSE(s.raised);
+  s = step(s, 900.0);  // below it: raised
+  EXPECT_TRUE(s.raised);
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, s), 3000.0);
+  s = step(s, 1800.0);  // the axis flickering back above the plain floor: still raised
+  EXPECT_TRUE(s.raised);
+  s = step(s, 2999.0);
+  EXPECT_TRUE(s.raised);
+  s = step(s, 3000.0);  // structure is back
+  EXPECT_FALSE(s.raised);
+  EXPECT_TRUE(s.armed);
   o.weak_floor_hysteresis = 0.5;  // below 1 means off, never a lower floor
-  EXPECT_FALSE(weak_floor_raised(o, true, 10.0));
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, true), 1000.0);
+  EXPECT_FALSE(step({true, true}, 10.0).raised);
+  EXPECT_DOUBLE_EQ(weak_direction_floor(o, {true, true}), 1000.0);
 }
 
 TEST(PointToPlane, PlaneNoiseInformationIsTheNormalErrorOverTheVariance) {
