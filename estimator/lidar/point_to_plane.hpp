@@ -30,7 +30,7 @@ struct PointToPlaneOptions {
   // until the smoothed information is above the higher floor again. A direction that has just
   // been weak and comes back marginally above the floor is its planes' noise, not structure (a
   // corridor's axis flickers between 600 and 1800 m^-2). 1: off. Off: campus LIO median ATE
-  // over seeds 1-18 1.30 m off, 1.11 m at 3 (README, "Seeds no setting was chosen on").
+  // over seeds 1-18 1.30 m off, 1.13 m at 3 (README, "Seeds no setting was chosen on").
   double weak_floor_hysteresis = 1.0;
   double rotation_scale_m = 10.0;
   // Position directions with less information than this many times what the planes' normal
