@@ -20,8 +20,9 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
   s.field("min_information", min_information,
           "pose directions with less scan information than this (m^-2) follow the IMU, 0: off");
   s.field("weak_floor_hysteresis", weak_floor_hysteresis,
-          "once the smoothed position information fell below min_information, the floor is "
-          "this many times higher until the information is above it again (1: off)");
+          "once the smoothed position information, after reaching this many times "
+          "min_information, falls below min_information, the floor is this many times higher "
+          "until the information reaches it again (1: off)");
   s.field("plane_noise_factor", plane_noise_factor,
           "position directions with less information than this times the planes' normal "
           "noise alone gives follow the IMU, 0: off");

@@ -25,9 +25,9 @@ struct PointToPlaneOptions {
   // artefact; well-structured frames have 1e4-1e6 in every direction.
   double min_information = 1000.0;
   // Hysteresis of that floor: once the recent frames' smoothed position information
-  // (DegeneracyMeasure) has fallen below min_information after having been above this many
-  // times it (see WeakFloorState), the floor is this many times higher
-  // until the smoothed information is above the higher floor again. A direction that has just
+  // (DegeneracyMeasure) falls below min_information after having reached this many times it
+  // (WeakFloorState), the floor is this many times higher until the smoothed information
+  // reaches the higher floor again. A direction that has just
   // been weak and comes back marginally above the floor is its planes' noise, not structure (a
   // corridor's axis flickers between 600 and 1800 m^-2). 1: off. Off: campus LIO median ATE
   // over seeds 1-18 1.30 m off, 1.13 m at 3 (README, "Seeds no setting was chosen on").

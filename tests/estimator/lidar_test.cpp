@@ -247,12 +247,8 @@ TEST(PointToPlane, SharedPlaneErrorsGroupRowsByPlane) {
   for (int g = 0; g < groups; ++g) EXPECT_GE(first_row[g], 0) << "group " << g << " unused";
 }
 
-// The weak-direction rule must drop the same pose directions with the offset's columns as
-// without them (plus the offset's own null space): on a bare floor the horizontal position is
-// weak; with the offset held (tiny prior) the update lands where the 6-column one does.
-// A row's noise information: its normal covariance over its variance on the position block
-// (rotation untouched), the map offset seeing it with the opposite sign, and a normal worse
-// than a radian counted as a random direction (trace 1).
+// The weak-direction floor's hysteresis: armed by structure, raised by a fall below the floor,
+// released by structure again.
 TEST(PointToPlane, WeakDirectionFloorHasHysteresis) {
   PointToPlaneOptions o;
   o.min_information = 1000.0;
@@ -288,6 +284,9 @@ TEST(PointToPlane, WeakDirectionFloorHasHysteresis) {
   EXPECT_DOUBLE_EQ(weak_direction_floor(o, {true, true}), 1000.0);
 }
 
+// A row's noise information: its normal covariance over its variance on the position block
+// (rotation untouched), the map offset seeing it with the opposite sign, and a normal worse
+// than a radian counted as a random direction (trace 1).
 TEST(PointToPlane, PlaneNoiseInformationIsTheNormalErrorOverTheVariance) {
   Eigen::MatrixXd info = Eigen::MatrixXd::Zero(9, 9);
   const Eigen::Matrix3d small = Eigen::Vector3d(1e-4, 4e-4, 0).asDiagonal();
@@ -302,6 +301,9 @@ TEST(PointToPlane, PlaneNoiseInformationIsTheNormalErrorOverTheVariance) {
   EXPECT_NEAR((capped.block<3, 3>(3, 3).trace()), 2.0, 1e-12);  // trace 1 over variance 0.5
 }
 
+// The weak-direction rule must drop the same pose directions with the offset's columns as
+// without them (plus the offset's own null space): on a bare floor the horizontal position is
+// weak; with the offset held (tiny prior) the update lands where the 6-column one does.
 TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
   VoxelMapOptions o;
   o.voxel_size = 1.0;

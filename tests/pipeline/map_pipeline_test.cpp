@@ -99,10 +99,14 @@ TEST(MapPipeline, LioOnCampusWritesOutputsAndIsAccurate) {
     std::string header, line, last;
     std::getline(csv, header);
     while (std::getline(csv, line)) last = line;
-    auto split = [](const std::string& text) {
-      std::vector<std::string> fields;
-      std::stringstream in(text);
-      for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+    auto split = [](const std::string& text) {  // the reason column is quoted
+      std::vector<std::string> fields(1);
+      bool quoted = false;
+      for (const char c : text) {
+        if (c == '"') quoted = !quoted;
+        if (c == ',' && !quoted) fields.emplace_back();
+        else fields.back() += c;
+      }
       return fields;
     };
     const std::vector<std::string> names = split(header), values = split(last);
