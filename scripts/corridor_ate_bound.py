@@ -43,10 +43,12 @@ def main():
     p.add_argument("--rate", type=float, default=20.0, help="poses per second scored")
     a = p.parse_args()
     try:
-        gt = np.loadtxt(a.groundtruth, comments="#")
-    except (OSError, ValueError) as e:
-        sys.exit(f"{a.groundtruth}: {e}")
-    if gt.ndim != 2 or gt.shape[1] < 4 or len(gt) < 10:
+        gt = np.loadtxt(a.groundtruth, comments="#", ndmin=2)
+    except OSError as e:
+        sys.exit(f"{a.groundtruth}: cannot read ({e.strerror or e})")
+    except ValueError as e:
+        sys.exit(f"{a.groundtruth}: not a TUM trajectory ({e})")
+    if gt.shape[1] < 4 or len(gt) < 10:
         sys.exit(f"{a.groundtruth}: expected TUM lines (time x y z ...), got {gt.shape}")
     t_all = gt[:, 0] - gt[0, 0]
     step = max(1, int(round(1.0 / (a.rate * np.median(np.diff(t_all))))))

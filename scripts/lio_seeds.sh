@@ -5,11 +5,13 @@
 #
 #   scripts/lio_seeds.sh [-b BUILD] [-s SCENARIO] [-f FIRST] [-n SEEDS] [-o OUT] [-- livgo map --set ...]
 #
-# Seeds FIRST..FIRST+SEEDS-1 (default 1..9). Per seed k: `livgo simulate --scenario SCENARIO --seed k` (kept in OUT/logs/seed_k and reused
-# by later calls), `livgo map` with GNSS off and the extra `--set` options, then `livgo eval`
-# (SE3 alignment) after adding the scenario's truth.gnss_time_offset_s to the estimate's times
-# (the LIO runs on the recorder's clock). Prints one line per seed and the median, and writes
-# OUT/<tag>/summary.json. Each seed of campus takes about three minutes on two cores.
+# Seeds FIRST..FIRST+SEEDS-1 (default 1..9). Per seed k: `livgo simulate --scenario SCENARIO
+# --seed k` (kept in OUT/logs/SCENARIO_seed_k and reused by later calls), `livgo map` with GNSS
+# off and the extra `--set` options, then `livgo eval` (SE3 alignment) after adding the
+# scenario's truth.gnss_time_offset_s to the estimate's times (the LIO runs on the recorder's
+# clock). Prints one line per seed and the median, and writes
+# OUT/<tag>/summary_seeds_FIRST-LAST.json. Each seed of campus takes about three minutes on two
+# cores the first time, about 30 s once its log exists.
 set -euo pipefail
 build=build scenario=campus first=1 seeds=9 out=lio-seeds
 while getopts "b:s:f:n:o:" opt; do
@@ -28,7 +30,8 @@ shift $((OPTIND - 1))
 livgo="$build/livgo"
 [ -x "$livgo" ] || { echo "$0: $livgo not found (make build first)" >&2; exit 1; }
 for n in "$first" "$seeds"; do
-  case "$n" in ''|*[!0-9]*) echo "$0: -f and -n want whole numbers, got '$n'" >&2; exit 2 ;; esac
+  case "$n" in ''|*[!0-9]*|0) echo "$0: -f and -n want positive whole numbers, got '$n'" >&2
+                             exit 2 ;; esac
 done
 last=$((first + seeds - 1))
 
@@ -70,5 +73,5 @@ summary = {"scenario": scenario, "settings": settings, "seeds": list(range(first
            "median_m": statistics.median(ate), "min_m": min(ate), "max_m": max(ate)}
 print(f"{scenario} {' '.join(settings) or 'defaults'}: median {summary['median_m']:.3f} m, "
       f"range {summary['min_m']:.3f}-{summary['max_m']:.3f} m over seeds {first}-{first + seeds - 1}")
-json.dump(summary, open(f"{run_dir}/summary.json", "w"), indent=1)
+json.dump(summary, open(f"{run_dir}/summary_seeds_{first}-{first + seeds - 1}.json", "w"), indent=1)
 EOF
