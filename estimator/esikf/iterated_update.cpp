@@ -21,12 +21,36 @@ struct NormalEquations {
   ErrorVector HtVr = ErrorVector::Zero();
   Covariance raw_HtVH = Covariance::Zero();  // before weak directions were dropped
   int dropped = 0;
+  // Dropped directions that are mostly position: unit directions in G (orthonormal columns).
+  Eigen::Matrix<double, 3, Eigen::Dynamic> weak_positions;
 };
+
+// The position part (unit, in G) of the dropped directions whose position share (in the
+// model's unscaled coordinates) is at least half, orthonormalised.
+Eigen::Matrix<double, 3, Eigen::Dynamic> weak_position_directions(
+    const Linearization& lin, const std::vector<Eigen::VectorXd>& dropped) {
+  int pos_col = -1;
+  for (size_t c = 0; c < lin.columns.size(); ++c)
+    if (lin.columns[c] == idx::pos) pos_col = static_cast<int>(c);
+  std::vector<Eigen::Vector3d> out;
+  if (pos_col < 0 || pos_col + 3 > static_cast<int>(lin.columns.size())) return {};
+  for (const Eigen::VectorXd& x : dropped) {
+    Eigen::Vector3d d = x.segment<3>(pos_col);
+    if (d.squaredNorm() < 0.5 * x.squaredNorm()) continue;
+    for (const Eigen::Vector3d& e : out) d -= e * e.dot(d);
+    if (d.norm() < 0.3) continue;
+    out.push_back(d.normalized());
+  }
+  Eigen::Matrix<double, 3, Eigen::Dynamic> m(3, static_cast<int>(out.size()));
+  for (size_t i = 0; i < out.size(); ++i) m.col(static_cast<int>(i)) = out[i];
+  return m;
+}
 
 // In scaled coordinates y = S x the information is S^-1 A S^-1 = U L U^T. Keeping only the
 // eigen-directions Q = U_s U_s^T with eigenvalue >= floor gives, back in x, A' = P^T A P and
 // b' = P^T b with P = S^-1 Q S.
-int drop_weak_directions(const Linearization& lin, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+int drop_weak_directions(const Linearization& lin, Eigen::MatrixXd& A, Eigen::VectorXd& b,
+                         std::vector<Eigen::VectorXd>* dropped_directions = nullptr) {
   const int k = static_cast<int>(A.rows());
   const Eigen::VectorXd scale =
       lin.column_scale.size() == k ? lin.column_scale : Eigen::VectorXd::Ones(k);
@@ -53,6 +77,7 @@ int drop_weak_directions(const Linearization& lin, Eigen::MatrixXd& A, Eigen::Ve
       Q += u * u.transpose();
     } else {
       ++dropped;
+      if (dropped_directions) dropped_directions->push_back(scale.cwiseInverse().asDiagonal() * u);
     }
   }
   if (dropped == 0) return 0;
@@ -110,7 +135,11 @@ NormalEquations normal_equations(const Linearization& lin) {
   for (int a = 0; a < k; ++a) {
     for (int b = 0; b < k; ++b) n.raw_HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
   }
-  if (lin.drops_weak_directions()) n.dropped = drop_weak_directions(lin, HtVH, HtVr);
+  if (lin.drops_weak_directions()) {
+    std::vector<Eigen::VectorXd> dropped;
+    n.dropped = drop_weak_directions(lin, HtVH, HtVr, &dropped);
+    if (lin.freeze_weak_motion > 0) n.weak_positions = weak_position_directions(lin, dropped);
+  }
   for (int a = 0; a < k; ++a) {
     n.HtVr[lin.columns[a]] += HtVr[a];
     for (int b = 0; b < k; ++b) n.HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
@@ -176,6 +205,22 @@ ErrorVector consider_step(const Linearization& lin, const Covariance& P,
   return step.head<idx::dim>();
 }
 
+// The projector onto the frozen state directions (Linearization::freeze_weak_motion).
+Covariance frozen_projector(const Linearization& lin, const NormalEquations& ne,
+                            const State& x) {
+  Covariance Pi = Covariance::Zero();
+  for (int i = 0; i < ne.weak_positions.cols(); ++i) {
+    const Eigen::Vector3d d = ne.weak_positions.col(i);
+    Pi.block<3, 3>(idx::pos, idx::pos) += d * d.transpose();
+    Pi.block<3, 3>(idx::vel, idx::vel) += d * d.transpose();
+    if (lin.freeze_weak_motion >= 2) {
+      const Eigen::Vector3d b = x.R.transpose() * d;
+      Pi.block<3, 3>(idx::accel_bias, idx::accel_bias) += b * b.transpose();
+    }
+  }
+  return Pi;
+}
+
 }  // namespace
 
 UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
@@ -223,6 +268,16 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
       const Eigen::LDLT<Covariance> A_ldlt(A);
       step = A_ldlt.solve(ne.HtVr - P_inv * offset);
       posterior_cov = A_ldlt.solve(Covariance::Identity());
+      if (ne.weak_positions.cols() > 0 && !has_consider) {
+        // Schmidt update of the frozen directions: gain S K, S = I - Pi; with K H = M A and
+        // K V K^T = M A M (M the full posterior, A the information):
+        //   P+ = (I - S M A) P (I - S M A)^T + S M A M S^T.
+        const Covariance S = Covariance::Identity() - frozen_projector(lin, ne, iterate);
+        step = S * step;
+        const Covariance SMA = S * posterior_cov * ne.HtVH;
+        const Covariance I_SMA = Covariance::Identity() - SMA;
+        posterior_cov = I_SMA * P_it * I_SMA.transpose() + SMA * posterior_cov * S.transpose();
+      }
       // I - K H = (P^-1 + H^T V^-1 H)^-1 P^-1 maps the prior's errors to the posterior's.
       if (has_consider) posterior_cross = posterior_cov * (P_inv * C_it);
     } else {

@@ -33,6 +33,15 @@ struct Linearization {
   // less information than noise_information_factor times this are dropped as well.
   Eigen::MatrixXd noise_information;
   double noise_information_factor = 0.0;
+  // What the update may still change along a dropped position direction d (unit, in G).
+  // Dropping d from the information keeps the rows from observing it, but the correction of
+  // the states they do observe still reaches p, v and the accelerometer bias along d through
+  // the prior's cross-covariances; in a corridor those come from map errors the filter does
+  // not model and kick the velocity along the axis by centimetres per second. With the
+  // freeze on, those components are Schmidt ("consider") states of this update: not
+  // corrected, their covariance and cross-covariances updated consistently (Joseph form).
+  //   0: off; 1: position and velocity along d; 2: also the accelerometer bias along R^T d.
+  int freeze_weak_motion = 0;
   bool drops_weak_directions() const {
     return min_information > 0.0 || (noise_information_factor > 0.0 && noise_information.size() > 0);
   }

@@ -26,6 +26,9 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
   s.field("plane_noise_factor", plane_noise_factor,
           "position directions with less information than this times the planes' normal "
           "noise alone gives follow the IMU, 0: off");
+  s.field("freeze_weak_motion", freeze_weak_motion,
+          "along a dropped position direction the update does not correct position and "
+          "velocity (1), nor the accelerometer bias along it (2); 0: off");
   s.field("rotation_scale_m", rotation_scale_m,
           "rotation information is counted at this lever, m (rad -> m)");
   s.field("shared_plane_errors", shared_plane_errors,
@@ -133,6 +136,9 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   const int cols = estimate_map_offset_ ? 9 : 6;
   out.columns = {rot, rot + 1, rot + 2, pos, pos + 1, pos + 2};
   out.min_information = options_.min_information;
+  // With the map offset estimated (after the georeference) a weak direction is one of p - m,
+  // which the GNSS resolves: nothing is frozen then.
+  out.freeze_weak_motion = estimate_map_offset_ ? 0 : options_.freeze_weak_motion;
   out.column_scale.resize(cols);
   out.column_scale.head<3>().setConstant(options_.rotation_scale_m);
   out.column_scale.tail(cols - 3).setConstant(1.0);

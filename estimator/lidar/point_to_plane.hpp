@@ -32,6 +32,9 @@ struct PointToPlaneOptions {
   // corridor's axis flickers between 600 and 1800 m^-2). 1: off. Off: campus LIO median ATE
   // over seeds 1-18 1.30 m off, 1.13 m at 3 (README, "Seeds no setting was chosen on").
   double weak_floor_hysteresis = 1.0;
+  // Along a dropped position direction, the update leaves position and velocity (1), and
+  // also the accelerometer bias along it (2), to the IMU: Linearization::freeze_weak_motion.
+  int freeze_weak_motion = 0;
   double rotation_scale_m = 10.0;
   // Position directions with less information than this many times what the planes' normal
   // errors alone would give follow the IMU too (Linearization::noise_information); 0: off.

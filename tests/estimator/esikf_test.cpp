@@ -258,6 +258,62 @@ TEST(IteratedUpdate, WeakDirectionsAreLeftToThePrior) {
   }
 }
 
+// Frozen weak motion: x is dropped (information 10 < floor 100), and the prior correlates
+// p_x and v_x with p_z, which the rows observe. Without the freeze the z correction reaches
+// p_x and v_x through those cross-covariances; with it they keep the prior (Schmidt-Kalman),
+// and the covariance is the Joseph form of the gain with their rows zeroed: never below the
+// optimal posterior, and unchanged along the frozen directions.
+TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
+  Covariance P0 = Covariance::Identity();
+  P0(idx::pos, idx::pos + 2) = P0(idx::pos + 2, idx::pos) = 0.5;
+  P0(idx::vel, idx::pos + 2) = P0(idx::pos + 2, idx::vel) = 0.3;
+  for (const int freeze : {0, 1, 2}) {
+    State x;
+    Covariance P = P0;
+    WeakDirectionModel model(100.0, 0.0);
+    class Frozen : public MeasurementModel {
+     public:
+      Frozen(WeakDirectionModel& m, int f) : m_(m), f_(f) {}
+      bool linearize(const State& s, bool re, Linearization& out) override {
+        const bool ok = m_.linearize(s, re, out);
+        out.freeze_weak_motion = f_;
+        return ok;
+      }
+      WeakDirectionModel& m_;
+      int f_;
+    } frozen(model, freeze);
+    const UpdateResult r = iterated_update(x, P, frozen, IteratedUpdateOptions{});
+    ASSERT_TRUE(r.applied);
+    EXPECT_NEAR(x.p.z(), 0.5, 1e-3);
+    // Brute force over the kept row (z): K = P H^T (H P H^T + v)^-1, K_s = S K.
+    Eigen::Matrix<double, 1, idx::dim> H = Eigen::Matrix<double, 1, idx::dim>::Zero();
+    H(0, idx::pos + 2) = 1.0;
+    const double v = 1e-4;
+    const double s = (H * P0 * H.transpose())(0, 0) + v;
+    const ErrorVector K = P0 * H.transpose() / s;
+    ErrorVector Ks = K;
+    if (freeze > 0) Ks[idx::pos] = Ks[idx::vel] = 0.0;  // the frozen direction is G's x
+    const Covariance IKH = Covariance::Identity() - Ks * H;
+    const Covariance expected = IKH * P0 * IKH.transpose() + v * Ks * Ks.transpose();
+    EXPECT_LT((P - expected).norm(), 1e-6) << freeze;
+    const double innovation = 0.5;  // z measured 0.5, prior 0
+    EXPECT_NEAR(x.p.x(), Ks[idx::pos] * innovation, 1e-6) << freeze;
+    EXPECT_NEAR(x.v.x(), Ks[idx::vel] * innovation, 1e-6) << freeze;
+    if (freeze > 0) {
+      EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
+      EXPECT_NEAR(x.v.x(), 0.0, 1e-12);
+      EXPECT_NEAR(P(idx::pos, idx::pos), P0(idx::pos, idx::pos), 1e-12);
+      EXPECT_NEAR(P(idx::vel, idx::vel), P0(idx::vel, idx::vel), 1e-12);
+      // Not below the optimal posterior (what the unfrozen update gives).
+      const Covariance optimal = (Covariance::Identity() - K * H) * P0;
+      const Eigen::SelfAdjointEigenSolver<Covariance> eig(P - optimal);
+      EXPECT_GT(eig.eigenvalues().minCoeff(), -1e-9);
+    } else {
+      EXPECT_GT(std::abs(x.v.x()), 0.1);  // the cross-covariance moved it
+    }
+  }
+}
+
 // Rows in groups that share an error (points on one fitted plane): the update must equal the
 // Kalman update with the rows' full covariance V + U Sigma U^T, also when Sigma is singular
 // (a plane's covariance is), and some rows have no group.
