@@ -1,0 +1,140 @@
+#!/usr/bin/python3
+"""Splits a campus LIO run's drift along the corridor into what its entry state explains and
+what the corridor's updates added.
+
+    scripts/corridor_drift.py RUNS LOGS [-f FIRST] [-n SEEDS] [--entry 131] [--exit 167]
+
+RUNS is a `scripts/lio_seeds.sh` run folder (RUNS/seed_k/{trajectory_local.tum,frames.csv}),
+LOGS its logs folder (LOGS/campus_seed_k/{groundtruth.tum,truth_imu_bias.csv,scenario.yaml}).
+Per seed, at --entry (scenario seconds; the corridor starts at 129.5 s and the degeneracy
+measure's window is full a second later) it takes the filter's velocity error and
+acceleration error along the corridor's axis (G to ENU by an SE3 fit over the first 128 s;
+the acceleration error is the tilt, accelerometer-bias and gravity errors together, as the
+model's R(f - b) + g sees them) and prints:
+  - the drift a dead reckoning from that entry state would make by --exit,
+    v t + a t^2 / 2 (t = exit - entry), and
+  - the drift the run made (the axis error at --exit minus that at --entry).
+Their difference is what the corridor itself added: the LiDAR's updates (its axis
+information is plane-fit noise there) and the bias walk. Needs the frames.csv columns
+velocity_*, accel_bias_* and gravity_*.
+"""
+import argparse
+import csv
+import sys
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+
+def fail(message):
+    print(f"corridor_drift.py: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def load(path, **kw):
+    try:
+        return np.loadtxt(path, ndmin=2, **kw)
+    except (OSError, ValueError) as e:
+        fail(f"{path}: cannot read ({e})")
+
+
+def gnss_time_offset(scenario_yaml):
+    try:
+        in_truth = False
+        for line in open(scenario_yaml):
+            if line.startswith("truth:"):
+                in_truth = True
+            elif in_truth and "gnss_time_offset_s:" in line:
+                return float(line.split(":")[1])
+    except OSError as e:
+        fail(f"{scenario_yaml}: cannot read ({e})")
+    return 0.0
+
+
+def umeyama_rotation(est, gt):
+    mu_e, mu_g = est.mean(0), gt.mean(0)
+    U, _, Vt = np.linalg.svd((est - mu_e).T @ (gt - mu_g))
+    D = np.eye(3)
+    if np.linalg.det(Vt.T @ U.T) < 0:
+        D[2, 2] = -1
+    R = Vt.T @ D @ U.T
+    return R, mu_g - R @ mu_e
+
+
+def seed_figures(run, log, entry, exit_, axis):
+    gt = load(f"{log}/groundtruth.tum")
+    tg, t0 = gt[:, 0], gt[0, 0]
+    offset = gnss_time_offset(f"{log}/scenario.yaml")
+    est = load(f"{run}/trajectory_local.tum")
+    est[:, 0] += offset
+    bias_truth = load(f"{log}/truth_imu_bias.csv", delimiter=",", skiprows=1)
+    first = est[:, 0] < t0 + 128.0
+    if first.sum() < 10:
+        fail(f"{run}/trajectory_local.tum: fewer than 10 poses in the first 128 s")
+    truth_first = np.stack([np.interp(est[first, 0], tg, gt[:, i]) for i in (1, 2, 3)], 1)
+    R_align, t_align = umeyama_rotation(est[first, 1:4], truth_first)
+    try:
+        rows = [r for r in csv.DictReader(open(f"{run}/frames.csv")) if r["status"] == "ok"]
+        times = np.array([float(r["t_gpst_s"]) + offset for r in rows])
+    except (OSError, KeyError, ValueError) as e:
+        fail(f"{run}/frames.csv: cannot read ({e})")
+    if not rows:
+        fail(f"{run}/frames.csv: no frame with status ok")
+    v_truth = np.gradient(gt[:, 1:4], tg, axis=0)
+
+    def state_at(rel):
+        t_want = t0 + rel
+        r = rows[int(np.argmin(abs(times - t_want)))]
+        t = float(r["t_gpst_s"]) + offset
+        i, j = int(np.argmin(abs(est[:, 0] - t))), int(np.argmin(abs(tg - t)))
+        try:
+            v = np.array([float(r["velocity_" + k]) for k in "xyz"])
+            b = np.array([float(r["accel_bias_" + k]) for k in "xyz"])
+            g = np.array([float(r["gravity_" + k]) for k in "xyz"])
+        except (KeyError, ValueError) as e:
+            fail(f"{run}/frames.csv: missing velocity/bias/gravity columns ({e})")
+        R_est = Rotation.from_quat(est[i, 4:8]).as_matrix()
+        R_true = Rotation.from_quat(gt[j, 4:8]).as_matrix()
+        tilt = np.cross(Rotation.from_matrix(R_align @ R_est @ R_true.T).as_rotvec(),
+                        [0.0, 0.0, np.linalg.norm(g)])
+        b_true = bias_truth[int(np.argmin(abs(bias_truth[:, 0] - t))), 4:7]
+        accel_error = tilt + R_align @ R_est @ (b_true - b) + (R_align @ g -
+                                                               [0, 0, -np.linalg.norm(g)])
+        position_error = R_align @ est[i, 1:4] + t_align - gt[j, 1:4]
+        return position_error[axis], (R_align @ v - v_truth[j])[axis], accel_error[axis]
+
+    p0, v0, a0 = state_at(entry)
+    p1, _, _ = state_at(exit_)
+    t = exit_ - entry
+    return v0, a0, v0 * t + 0.5 * a0 * t * t, p1 - p0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs")
+    ap.add_argument("logs")
+    ap.add_argument("-f", "--first", type=int, default=1)
+    ap.add_argument("-n", "--seeds", type=int, default=9)
+    ap.add_argument("--entry", type=float, default=131.0)
+    ap.add_argument("--exit", type=float, default=167.0)
+    ap.add_argument("--axis", type=int, default=0, help="ENU axis of the corridor (0: east)")
+    a = ap.parse_args()
+    if a.seeds < 1 or a.first < 1 or a.exit <= a.entry:
+        fail("want -f, -n >= 1 and --exit after --entry")
+    added, entry_accel = [], []
+    for k in range(a.first, a.first + a.seeds):
+        v, acc, dr, actual = seed_figures(f"{a.runs}/seed_{k}", f"{a.logs}/campus_seed_{k}",
+                                          a.entry, a.exit, a.axis)
+        added.append(actual - dr)
+        entry_accel.append(abs(acc))
+        print(f"seed {k:2d}: entry velocity error {v:+.3f} m/s, acceleration error "
+              f"{acc * 1e3:+5.1f} mm/s^2 -> dead reckoning {dr:+6.2f} m; run {actual:+6.2f} m; "
+              f"corridor added {actual - dr:+6.2f} m")
+    added = np.abs(np.array(added))
+    print(f"seeds {a.first}-{a.first + a.seeds - 1}: entry acceleration error median |.| "
+          f"{np.median(entry_accel) * 1e3:.1f} mm/s^2; corridor added median |.| "
+          f"{np.median(added):.2f} m, max {added.max():.2f} m, rms {np.sqrt((added ** 2).mean()):.2f} m")
+
+
+if __name__ == "__main__":
+    main()
