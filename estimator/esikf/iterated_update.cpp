@@ -268,6 +268,8 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
       const Eigen::LDLT<Covariance> A_ldlt(A);
       step = A_ldlt.solve(ne.HtVr - P_inv * offset);
       posterior_cov = A_ldlt.solve(Covariance::Identity());
+      // Skipped with a consider block (the GNSS's TDCP anchor, which the LiDAR update also
+      // carries once the fusion runs): its cross-covariance would need the same gain.
       if (ne.weak_positions.cols() > 0 && !has_consider) {
         // Schmidt update of the frozen directions: gain S K, S = I - Pi; with K H = M A and
         // K V K^T = M A M (M the full posterior, A the information):
