@@ -17,15 +17,12 @@ import sys
 
 import numpy as np
 
+from se3_fit import se3_fit
+
 
 def aligned_rmse(truth, estimate):
-    mu_t, mu_e = truth.mean(0), estimate.mean(0)
-    u, _, vt = np.linalg.svd((estimate - mu_e).T @ (truth - mu_t))
-    d = np.eye(3)
-    if np.linalg.det(vt.T @ u.T) < 0:
-        d[2, 2] = -1
-    rotation = vt.T @ d @ u.T
-    residual = (rotation @ (estimate - mu_e).T).T + mu_t - truth
+    rotation, translation = se3_fit(estimate, truth)
+    residual = estimate @ rotation.T + translation - truth
     return np.sqrt((residual ** 2).sum(1).mean())
 
 

@@ -25,6 +25,8 @@ import sys
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from se3_fit import se3_fit
+
 
 def fail(message):
     print(f"corridor_drift.py: {message}", file=sys.stderr)
@@ -51,16 +53,6 @@ def gnss_time_offset(scenario_yaml):
     return 0.0
 
 
-def umeyama_rotation(est, gt):
-    mu_e, mu_g = est.mean(0), gt.mean(0)
-    U, _, Vt = np.linalg.svd((est - mu_e).T @ (gt - mu_g))
-    D = np.eye(3)
-    if np.linalg.det(Vt.T @ U.T) < 0:
-        D[2, 2] = -1
-    R = Vt.T @ D @ U.T
-    return R, mu_g - R @ mu_e
-
-
 def seed_figures(run, log, entry, exit_, axis):
     gt = load(f"{log}/groundtruth.tum")
     tg, t0 = gt[:, 0], gt[0, 0]
@@ -72,7 +64,7 @@ def seed_figures(run, log, entry, exit_, axis):
     if first.sum() < 10:
         fail(f"{run}/trajectory_local.tum: fewer than 10 poses in the first 128 s")
     truth_first = np.stack([np.interp(est[first, 0], tg, gt[:, i]) for i in (1, 2, 3)], 1)
-    R_align, t_align = umeyama_rotation(est[first, 1:4], truth_first)
+    R_align, t_align = se3_fit(est[first, 1:4], truth_first)
     try:
         rows = [r for r in csv.DictReader(open(f"{run}/frames.csv")) if r["status"] == "ok"]
         times = np.array([float(r["t_gpst_s"]) + offset for r in rows])
