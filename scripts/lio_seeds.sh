@@ -9,7 +9,7 @@
 # --seed k` (kept in OUT/logs/SCENARIO_seed_k and reused by later calls), `livgo map` with GNSS
 # off and the extra `--set` options, then `livgo eval` (SE3 alignment) after adding the
 # scenario's truth.gnss_time_offset_s to the estimate's times (the LIO runs on the recorder's
-# clock). Prints one line per seed and the median, and writes
+# clock). Prints one line per seed as it finishes and then the median, and writes
 # OUT/<tag>/summary_seeds_FIRST-LAST.json. Each seed of campus takes about three minutes on two
 # cores the first time, about 30 s once its log exists.
 set -euo pipefail
@@ -58,6 +58,10 @@ for k in $(seq "$first" "$last"); do
     "$res/trajectory_local.tum" > "$res/trajectory_gnss_time.tum"
   "$livgo" eval --gt "$log/groundtruth.tum" --est "$res/trajectory_gnss_time.tum" \
     --json "$res/eval.json" > /dev/null 2>> "$run_dir/seed_$k.log"
+  # One line per seed as it finishes (a run of 18 seeds takes about ten minutes).
+  /usr/bin/python3 -c 'import json, sys
+ate = json.load(open(sys.argv[1]))["ate"]["translation_m"]["rmse"]
+print(f"seed {sys.argv[2]}: ATE {ate:.3f} m", flush=True)' "$res/eval.json" "$k"
 done
 
 /usr/bin/python3 - "$run_dir" "$first" "$seeds" "$scenario" "$@" <<'EOF'
@@ -66,8 +70,6 @@ run_dir, first, seeds, scenario = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]
 settings = sys.argv[5:]
 ate = [json.load(open(f"{run_dir}/seed_{k}/eval.json"))["ate"]["translation_m"]["rmse"]
        for k in range(first, first + seeds)]
-for k, a in enumerate(ate, first):
-    print(f"seed {k}: ATE {a:.3f} m")
 summary = {"scenario": scenario, "settings": settings, "seeds": list(range(first, first + seeds)),
            "ate_rmse_m": ate,
            "median_m": statistics.median(ate), "min_m": min(ate), "max_m": max(ate)}
