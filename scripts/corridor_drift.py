@@ -123,9 +123,10 @@ def main():
               f"{acc * 1e3:+5.1f} mm/s^2 -> dead reckoning {dr:+6.2f} m; run {actual:+6.2f} m; "
               f"corridor added {actual - dr:+6.2f} m")
     added = np.abs(np.array(added))
+    rms = np.sqrt((added ** 2).mean())
     print(f"seeds {a.first}-{a.first + a.seeds - 1}: entry acceleration error median |.| "
           f"{np.median(entry_accel) * 1e3:.1f} mm/s^2; corridor added median |.| "
-          f"{np.median(added):.2f} m, max {added.max():.2f} m, rms {np.sqrt((added ** 2).mean()):.2f} m")
+          f"{np.median(added):.2f} m, max {added.max():.2f} m, rms {rms:.2f} m")
 
 
 if __name__ == "__main__":

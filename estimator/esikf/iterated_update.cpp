@@ -136,9 +136,10 @@ NormalEquations normal_equations(const Linearization& lin) {
     for (int b = 0; b < k; ++b) n.raw_HtVH(lin.columns[a], lin.columns[b]) += HtVH(a, b);
   }
   if (lin.drops_weak_directions()) {
+    const bool freeze = lin.freeze_weak_motion != WeakMotionFreeze::off;
     std::vector<Eigen::VectorXd> dropped;
-    n.dropped = drop_weak_directions(lin, HtVH, HtVr, &dropped);
-    if (lin.freeze_weak_motion > 0) n.weak_positions = weak_position_directions(lin, dropped);
+    n.dropped = drop_weak_directions(lin, HtVH, HtVr, freeze ? &dropped : nullptr);
+    if (freeze) n.weak_positions = weak_position_directions(lin, dropped);
   }
   for (int a = 0; a < k; ++a) {
     n.HtVr[lin.columns[a]] += HtVr[a];
@@ -213,7 +214,7 @@ Covariance frozen_projector(const Linearization& lin, const NormalEquations& ne,
     const Eigen::Vector3d d = ne.weak_positions.col(i);
     Pi.block<3, 3>(idx::pos, idx::pos) += d * d.transpose();
     Pi.block<3, 3>(idx::vel, idx::vel) += d * d.transpose();
-    if (lin.freeze_weak_motion >= 2) {
+    if (lin.freeze_weak_motion == WeakMotionFreeze::with_accel_bias) {
       const Eigen::Vector3d b = x.R.transpose() * d;
       Pi.block<3, 3>(idx::accel_bias, idx::accel_bias) += b * b.transpose();
     }

@@ -4,6 +4,7 @@
 // re-associate while the state still moves, and solves in information form when there are
 // more measurements than states (LiDAR) and in covariance form otherwise (GNSS).
 #include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "core/config.hpp"
@@ -12,6 +13,13 @@
 namespace livgo::esikf {
 
 // A model linearised at one state: residual r = z - h(x), Jacobian of h over the error-state
+// What a dropped position direction d leaves to the prior (Linearization::freeze_weak_motion).
+enum class WeakMotionFreeze : std::uint8_t {
+  off,                // nothing: the rows' corrections reach p, v and biases along d
+  position_velocity,  // p and v along d
+  with_accel_bias,    // also the accelerometer bias along R^T d
+};
+
 // columns it touches, and independent measurement noise (variance per row).
 struct Linearization {
   Eigen::VectorXd residual;
@@ -40,8 +48,7 @@ struct Linearization {
   // not model and kick the velocity along the axis by centimetres per second. With the
   // freeze on, those components are Schmidt ("consider") states of this update: not
   // corrected, their covariance and cross-covariances updated consistently (Joseph form).
-  //   0: off; 1: position and velocity along d; 2: also the accelerometer bias along R^T d.
-  int freeze_weak_motion = 0;
+  WeakMotionFreeze freeze_weak_motion = WeakMotionFreeze::off;
   bool drops_weak_directions() const {
     return min_information > 0.0 || (noise_information_factor > 0.0 && noise_information.size() > 0);
   }

@@ -27,8 +27,12 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
           "position directions with less information than this times the planes' normal "
           "noise alone gives follow the IMU, 0: off");
   s.field("freeze_weak_motion", freeze_weak_motion,
+          EnumNames<esikf::WeakMotionFreeze>{
+              {"off", esikf::WeakMotionFreeze::off},
+              {"position_velocity", esikf::WeakMotionFreeze::position_velocity},
+              {"with_accel_bias", esikf::WeakMotionFreeze::with_accel_bias}},
           "along a dropped position direction the update does not correct position and "
-          "velocity (1), nor the accelerometer bias along it (2); 0: off");
+          "velocity (position_velocity), nor the accelerometer bias along it (with_accel_bias)");
   s.field("rotation_scale_m", rotation_scale_m,
           "rotation information is counted at this lever, m (rad -> m)");
   s.field("shared_plane_errors", shared_plane_errors,
@@ -138,7 +142,8 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   out.min_information = options_.min_information;
   // With the map offset estimated (after the georeference) a weak direction is one of p - m,
   // which the GNSS resolves: nothing is frozen then.
-  out.freeze_weak_motion = estimate_map_offset_ ? 0 : options_.freeze_weak_motion;
+  out.freeze_weak_motion =
+      estimate_map_offset_ ? esikf::WeakMotionFreeze::off : options_.freeze_weak_motion;
   out.column_scale.resize(cols);
   out.column_scale.head<3>().setConstant(options_.rotation_scale_m);
   out.column_scale.tail(cols - 3).setConstant(1.0);

@@ -32,9 +32,11 @@ struct PointToPlaneOptions {
   // corridor's axis flickers between 600 and 1800 m^-2). 1: off. Off: campus LIO median ATE
   // over seeds 1-18 1.30 m off, 1.13 m at 3 (README, "Seeds no setting was chosen on").
   double weak_floor_hysteresis = 1.0;
-  // Along a dropped position direction, the update leaves position and velocity (1), and
-  // also the accelerometer bias along it (2), to the IMU: Linearization::freeze_weak_motion.
-  int freeze_weak_motion = 0;
+  // Along a dropped position direction, what the update leaves to the IMU
+  // (Linearization::freeze_weak_motion): off, position_velocity or with_accel_bias. Off:
+  // campus LIO median over seeds 1-18 1.30 m; with_accel_bias and min_information 2500: 1.11,
+  // and 0.60 against 1.31 on seeds 19-27 (README, "The corridor against its entry state").
+  esikf::WeakMotionFreeze freeze_weak_motion = esikf::WeakMotionFreeze::off;
   double rotation_scale_m = 10.0;
   // Position directions with less information than this many times what the planes' normal
   // errors alone would give follow the IMU too (Linearization::noise_information); 0: off.

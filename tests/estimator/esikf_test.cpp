@@ -259,29 +259,31 @@ TEST(IteratedUpdate, WeakDirectionsAreLeftToThePrior) {
 }
 
 // Frozen weak motion: x is dropped (information 10 < floor 100), and the prior correlates
-// p_x, v_x and the accelerometer bias's x with p_z, which the rows observe. Without the freeze the z correction reaches
-// p_x and v_x through those cross-covariances; with it they keep the prior (Schmidt-Kalman),
-// and the covariance is the Joseph form of the gain with their rows zeroed: never below the
-// optimal posterior, and unchanged along the frozen directions.
+// p_x, v_x and the accelerometer bias's x with p_z, which the rows observe. Without the
+// freeze the z correction reaches them through those cross-covariances; frozen, they keep the
+// prior (Schmidt-Kalman), and the covariance is the Joseph form of the gain with their rows
+// zeroed: never below the optimal posterior, and unchanged along the frozen directions.
 TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
   Covariance P0 = Covariance::Identity();
   P0(idx::pos, idx::pos + 2) = P0(idx::pos + 2, idx::pos) = 0.5;
   P0(idx::vel, idx::pos + 2) = P0(idx::pos + 2, idx::vel) = 0.3;
   P0(idx::accel_bias, idx::pos + 2) = P0(idx::pos + 2, idx::accel_bias) = 0.2;
-  for (const int freeze : {0, 1, 2}) {
+  using F = WeakMotionFreeze;
+  for (const F freeze : {F::off, F::position_velocity, F::with_accel_bias}) {
+    const int f = static_cast<int>(freeze);
     State x;
     Covariance P = P0;
     WeakDirectionModel model(100.0, 0.0);
     class Frozen : public MeasurementModel {
      public:
-      Frozen(WeakDirectionModel& m, int f) : m_(m), f_(f) {}
+      Frozen(WeakDirectionModel& m, WeakMotionFreeze f) : m_(m), f_(f) {}
       bool linearize(const State& s, bool re, Linearization& out) override {
         const bool ok = m_.linearize(s, re, out);
         out.freeze_weak_motion = f_;
         return ok;
       }
       WeakDirectionModel& m_;
-      int f_;
+      WeakMotionFreeze f_;
     } frozen(model, freeze);
     const UpdateResult r = iterated_update(x, P, frozen, IteratedUpdateOptions{});
     ASSERT_TRUE(r.applied);
@@ -293,17 +295,17 @@ TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
     const double s = (H * P0 * H.transpose())(0, 0) + v;
     const ErrorVector K = P0 * H.transpose() / s;
     ErrorVector Ks = K;
-    if (freeze > 0) Ks[idx::pos] = Ks[idx::vel] = 0.0;  // the frozen direction is G's x
-    if (freeze > 1) Ks[idx::accel_bias] = 0.0;           // R = I: the body's x
+    if (f > 0) Ks[idx::pos] = Ks[idx::vel] = 0.0;  // the frozen direction is G's x
+    if (f > 1) Ks[idx::accel_bias] = 0.0;           // R = I: the body's x
     const Covariance IKH = Covariance::Identity() - Ks * H;
     const Covariance expected = IKH * P0 * IKH.transpose() + v * Ks * Ks.transpose();
-    EXPECT_LT((P - expected).norm(), 1e-6) << freeze;
+    EXPECT_LT((P - expected).norm(), 1e-6) << f;
     const double innovation = 0.5;  // z measured 0.5, prior 0
-    EXPECT_NEAR(x.p.x(), Ks[idx::pos] * innovation, 1e-6) << freeze;
-    EXPECT_NEAR(x.v.x(), Ks[idx::vel] * innovation, 1e-6) << freeze;
-    EXPECT_NEAR(x.accel_bias.x(), Ks[idx::accel_bias] * innovation, 1e-6) << freeze;
-    EXPECT_EQ(x.accel_bias.x() == 0.0, freeze > 1) << freeze;
-    if (freeze > 0) {
+    EXPECT_NEAR(x.p.x(), Ks[idx::pos] * innovation, 1e-6) << f;
+    EXPECT_NEAR(x.v.x(), Ks[idx::vel] * innovation, 1e-6) << f;
+    EXPECT_NEAR(x.accel_bias.x(), Ks[idx::accel_bias] * innovation, 1e-6) << f;
+    EXPECT_EQ(x.accel_bias.x() == 0.0, f > 1) << f;
+    if (f > 0) {
       EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
       EXPECT_NEAR(x.v.x(), 0.0, 1e-12);
       EXPECT_NEAR(P(idx::pos, idx::pos), P0(idx::pos, idx::pos), 1e-12);

@@ -343,6 +343,51 @@ TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
   EXPECT_LT(b.map_offset.norm(), 1e-6);
 }
 
+// The model hands lidar_update.freeze_weak_motion to the update: over a bare floor the
+// horizontal position is dropped, and a prior that correlates the horizontal velocity with
+// the height lets the floor's height correction move that velocity unless it is frozen. With
+// the map offset estimated (after the georeference) nothing is frozen.
+TEST(PointToPlane, FreezeWeakMotionKeepsTheHorizontalVelocityOverAFloor) {
+  VoxelMapOptions o;
+  o.voxel_size = 1.0;
+  VoxelMap map(o);
+  std::vector<MapPoint> pts;
+  for (double a = -9.95; a < 10.0; a += 0.1)
+    for (double b = -9.95; b < 10.0; b += 0.1)
+      pts.push_back({Eigen::Vector3d(a, b, -2.0), Eigen::Matrix3d::Identity() * 1e-4});
+  map.insert(pts);
+  std::vector<Eigen::Vector3d> body;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-8.0, 8.0);
+  for (int i = 0; i < 300; ++i) body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
+  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  esikf::State x0;
+  x0.p.z() = 0.05;  // the floor says 0
+  esikf::Covariance P0 = esikf::Covariance::Identity() * 1e-2;
+  P0(esikf::idx::vel, esikf::idx::pos + 2) = P0(esikf::idx::pos + 2, esikf::idx::vel) = 5e-3;
+  P0.block<3, 3>(esikf::idx::map_offset, esikf::idx::map_offset) =
+      Eigen::Matrix3d::Identity() * 1e-14;
+  auto velocity_x = [&](esikf::WeakMotionFreeze freeze, bool with_offset) {
+    PointToPlaneOptions po;
+    po.min_information = 1000.0;
+    po.freeze_weak_motion = freeze;
+    esikf::State x = x0;
+    esikf::Covariance P = P0;
+    PointToPlaneModel model(map, body, cov, P0, po, with_offset);
+    const esikf::UpdateResult r =
+        esikf::iterated_update(x, P, model, esikf::IteratedUpdateOptions{});
+    EXPECT_TRUE(r.applied);
+    EXPECT_GT(r.dropped_directions, 0);
+    EXPECT_LT(std::abs(x.p.z()), 0.01);
+    return x.v.x();
+  };
+  using F = esikf::WeakMotionFreeze;
+  EXPECT_GT(std::abs(velocity_x(F::off, false)), 0.01);  // 0.05 m of height at 0.5 correlation
+  EXPECT_NEAR(velocity_x(F::position_velocity, false), 0.0, 1e-9);
+  EXPECT_NEAR(velocity_x(F::with_accel_bias, false), 0.0, 1e-9);
+  EXPECT_GT(std::abs(velocity_x(F::with_accel_bias, true)), 0.01);
+}
+
 // The point of the map offset: a LiDAR-held state follows an absolute fix, and the map
 // follows with it, instead of the next scan pulling the state back onto the old map.
 TEST(PointToPlane, WithMapOffsetAnAbsoluteFixMovesStateAndMap) {
