@@ -304,23 +304,37 @@ TEST(PointToPlane, PlaneNoiseInformationIsTheNormalErrorOverTheVariance) {
 // The weak-direction rule must drop the same pose directions with the offset's columns as
 // without them (plus the offset's own null space): on a bare floor the horizontal position is
 // weak; with the offset held (tiny prior) the update lands where the 6-column one does.
-TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
+// A 20 m floor 2 m below the sensor (1 m voxels, its height waved by bump_m) and a scan of
+// 300 points on it.
+struct FloorScene {
+  VoxelMap map;
+  std::vector<Eigen::Vector3d> body;
+  std::vector<Eigen::Matrix3d> cov;
+};
+FloorScene floor_scene(double bump_m) {
   VoxelMapOptions o;
   o.voxel_size = 1.0;
-  VoxelMap map(o);
+  FloorScene f{VoxelMap(o), {}, {}};
   std::vector<MapPoint> pts;
   for (double a = -9.95; a < 10.0; a += 0.1) {
     for (double b = -9.95; b < 10.0; b += 0.1) {
-      pts.push_back({Eigen::Vector3d(a, b, -2.0 + 0.02 * std::sin(0.7 * a) * std::cos(0.5 * b)),
+      pts.push_back({Eigen::Vector3d(a, b, -2.0 + bump_m * std::sin(0.7 * a) * std::cos(0.5 * b)),
                      Eigen::Matrix3d::Identity() * 1e-4});
     }
   }
-  map.insert(pts);
-  std::vector<Eigen::Vector3d> body;
+  f.map.insert(pts);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-8.0, 8.0);
-  for (int i = 0; i < 300; ++i) body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
-  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  for (int i = 0; i < 300; ++i) f.body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
+  f.cov.assign(f.body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  return f;
+}
+
+TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
+  const FloorScene f = floor_scene(0.02);
+  const VoxelMap& map = f.map;
+  const std::vector<Eigen::Vector3d>& body = f.body;
+  const std::vector<Eigen::Matrix3d>& cov = f.cov;
   esikf::State x0;
   x0.p = Eigen::Vector3d(0.05, -0.03, 0.04);
   esikf::Covariance P0 = esikf::Covariance::Identity() * 1e-2;
@@ -348,19 +362,7 @@ TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
 // the height lets the floor's height correction move that velocity unless it is frozen. With
 // the map offset estimated (after the georeference) nothing is frozen.
 TEST(PointToPlane, FreezeWeakMotionKeepsTheHorizontalVelocityOverAFloor) {
-  VoxelMapOptions o;
-  o.voxel_size = 1.0;
-  VoxelMap map(o);
-  std::vector<MapPoint> pts;
-  for (double a = -9.95; a < 10.0; a += 0.1)
-    for (double b = -9.95; b < 10.0; b += 0.1)
-      pts.push_back({Eigen::Vector3d(a, b, -2.0), Eigen::Matrix3d::Identity() * 1e-4});
-  map.insert(pts);
-  std::vector<Eigen::Vector3d> body;
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(-8.0, 8.0);
-  for (int i = 0; i < 300; ++i) body.push_back(Eigen::Vector3d(u(rng), u(rng), -2.0));
-  std::vector<Eigen::Matrix3d> cov(body.size(), Eigen::Matrix3d::Identity() * 1e-4);
+  const FloorScene f = floor_scene(0.0);
   esikf::State x0;
   x0.p.z() = 0.05;  // the floor says 0
   esikf::Covariance P0 = esikf::Covariance::Identity() * 1e-2;
@@ -373,7 +375,7 @@ TEST(PointToPlane, FreezeWeakMotionKeepsTheHorizontalVelocityOverAFloor) {
     po.freeze_weak_motion = freeze;
     esikf::State x = x0;
     esikf::Covariance P = P0;
-    PointToPlaneModel model(map, body, cov, P0, po, with_offset);
+    PointToPlaneModel model(f.map, f.body, f.cov, P0, po, with_offset);
     const esikf::UpdateResult r =
         esikf::iterated_update(x, P, model, esikf::IteratedUpdateOptions{});
     EXPECT_TRUE(r.applied);
