@@ -8,12 +8,25 @@ gnss:
   # corridor moves the pose and the map it laid together.
   map_offset_follow_information: 2000
   # Once georeferenced, pose directions with less LiDAR information than this are left to the
-  # IMU, the GNSS and the smoother (the LIO alone keeps lidar_update.min_information, 1000):
+  # IMU, the GNSS and the smoother (the LIO alone keeps lidar_update.min_information, 2500 below):
   # a corridor's axis at 1000-2000 m^-2 had the filter sure, to centimetres, of a pose 2-3 m
   # off, and the fixes after the corridor were gated. Campus seeds 1 / 2 / 3 (ENU / ATE m),
   # with the other two settings here: 0.89 / 0.136, 1.72 / 0.092, 2.06 / 0.74 without this;
   # 0.92 / 0.050, 1.72 / 0.075, 1.50 / 0.165 at 5000 (2000: ATE 0.038, 0.117, 0.361).
   lidar_min_information: 5000
+# In the LIO (before the georeference), position directions with less LiDAR information than
+# this are dropped (the default is 1000 m^-2), and along them the update is a Schmidt update:
+# it leaves the position, the velocity and the accelerometer bias along the dropped direction
+# as the IMU carries them (esikf/iterated_update.hpp, WeakMotionFreeze). In a plain corridor
+# the walls' corrections otherwise reach the axis velocity through the prior's
+# cross-covariances and add to the dead reckoning (README "The corridor against its entry
+# state"). Simulated campus walk, LIO ATE median (range) in m: seeds 1-18 1.11 (0.25-3.05)
+# against 1.30 (0.11-3.79); seeds 19-27, simulated after the choice, 0.60 (0.16-3.82) against
+# 1.31 (0.13-5.27). Fused (dual rejection), median ENU / ATE m: seeds 1-18 0.40 / 0.071
+# against 0.40 / 0.077; seeds 19-27 0.28 / 0.086 against 0.29 / 0.111.
+lidar_update:
+  min_information: 2500
+  freeze_weak_motion: with_accel_bias
 # The outputs after the georeference are the run smoothed backwards (Rauch-Tung-Striebel):
 # the correction the fixes after a corridor bring reaches the poses inside it. Simulated
 # campus walk (40 s corridor), with the tie above (before the floor): ATE 0.43 -> 0.14 m
