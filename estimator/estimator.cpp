@@ -548,8 +548,9 @@ void Estimator::process_scan(const LidarScan& scan) {
     std::vector<lidar::MapPoint> world;
     world.reserve(body.size());
     const Eigen::Matrix3d rot_cov = covariance_.block<3, 3>(esikf::idx::rot, esikf::idx::rot);
-    const Eigen::Matrix3d pos_cov =
-        esikf::map_relative_position_covariance(covariance_, map_offset_estimated());
+    const Eigen::Matrix3d pos_cov = lidar::cap_covariance(
+        esikf::map_relative_position_covariance(covariance_, map_offset_estimated()),
+        options_.voxel_map.laid_position_sigma_max_m);
     const Eigen::Vector3d map_p = state_.p - state_.map_offset;  // the pose in the map's frame
     for (size_t i = 0; i < body.size(); ++i) {
       const Eigen::Matrix3d Rp_hat = state_.R * hat(body[i]);

@@ -27,6 +27,14 @@ gnss:
 lidar_update:
   min_information: 2500
   freeze_weak_motion: with_accel_bias
+# A laid point inherits at most 5 cm of its pose's position sigma (the default inherits all of
+# it, as FAST-LIVO2 does). After the corridor's dead reckoning that sigma is metres, and the map
+# laid there gave almost no information once structure came back (seed 1 at the exit: lambda_min
+# 100-2000 m^-2 for 5 s, 8000-50000 with the cap). LIO ATE median (range) in m, with the two
+# settings above: seeds 1-18 0.76 (0.27-2.43) against 1.11; seeds 19-27 0.55 (0.28-3.20)
+# against 0.60; better on 14 of 27. 2 cm: 0.81 (0.09-4.68) on seeds 1-18.
+voxel_map:
+  laid_position_sigma_max_m: 0.05
 # The outputs after the georeference are the run smoothed backwards (Rauch-Tung-Striebel):
 # the correction the fixes after a corridor bring reaches the poses inside it. Simulated
 # campus walk (40 s corridor), with the tie above (before the floor): ATE 0.43 -> 0.14 m

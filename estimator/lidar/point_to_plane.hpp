@@ -36,6 +36,7 @@ struct PointToPlaneOptions {
   // (Linearization::freeze_weak_motion): off, position_velocity or with_accel_bias. Off:
   // campus LIO median over seeds 1-18 1.30 m; with_accel_bias and min_information 2500: 1.11,
   // and 0.60 against 1.31 on seeds 19-27 (README, "The corridor against its entry state").
+  // config/presets/handheld.yaml sets both.
   esikf::WeakMotionFreeze freeze_weak_motion = esikf::WeakMotionFreeze::off;
   double rotation_scale_m = 10.0;
   // Position directions with less information than this many times what the planes' normal

@@ -132,6 +132,8 @@ void VoxelMapOptions::bind(ConfigSection& s) {
           "a match must project within this many sigmas of the plane's in-plane spread");
   s.field("neighbours_always", neighbours_always,
           "search face-neighbour voxels even when the own voxel has a plane");
+  s.field("laid_position_sigma_max_m", laid_position_sigma_max_m,
+          "cap on the pose position sigma a laid point inherits, m (negative: no cap)");
 }
 
 PlaneFit fit_plane(const std::vector<MapPoint>& points) {
@@ -194,6 +196,13 @@ Eigen::Matrix3d lidar_point_covariance(const Eigen::Vector3d& p, double range_si
   // I - d d^T is the same for small angles and has no singular direction.
   const double across_sigma = range * bearing_sigma_rad;
   return range_var * along + across_sigma * across_sigma * (Eigen::Matrix3d::Identity() - along);
+}
+
+Eigen::Matrix3d cap_covariance(const Eigen::Matrix3d& covariance, double sigma_max) {
+  if (sigma_max < 0.0) return covariance;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);
+  const Eigen::Vector3d variances = eig.eigenvalues().cwiseMax(0.0).cwiseMin(sigma_max * sigma_max);
+  return eig.eigenvectors() * variances.asDiagonal() * eig.eigenvectors().transpose();
 }
 
 // One octree voxel. A leaf holds points (until frozen) and possibly a plane; a split voxel

@@ -49,6 +49,13 @@ struct VoxelMapOptions {
   // fallback makes associations flip between rounds: `livgo lidar register` on the real scan
   // pair then stops converging (30 rounds, against 19).
   bool neighbours_always = true;
+  // A laid point inherits its pose's covariance (FAST-LIVO2), with the position part's sigma
+  // capped at this, m (negative: no cap). The pose and the points laid from it share its
+  // position error, so a later scan matching them sees only what the error grew since; the
+  // whole absolute covariance, metres after a corridor walked on dead reckoning, makes the
+  // map laid there worthless when structure returns (campus seed 1 at the corridor's exit,
+  // with the handheld preset: lambda_min 100-2000 m^-2 for 5 s against 8000-50000 capped).
+  double laid_position_sigma_max_m = -1.0;
 
   // layer_min_points goes through ConfigSection's list of numbers (there is no std::vector<int>
   // field); values must be whole numbers.
@@ -93,6 +100,10 @@ PlaneFit fit_plane(const std::vector<MapPoint>& points);
 // d = p / r. At the sensor origin (no direction) it is range_sigma^2 I.
 Eigen::Matrix3d lidar_point_covariance(const Eigen::Vector3d& p, double range_sigma_m,
                                        double bearing_sigma_rad);
+
+// `covariance` with its eigenvalues clamped to [0, sigma_max^2] along its own eigenvectors;
+// unchanged for a negative sigma_max (VoxelMapOptions::laid_position_sigma_max_m).
+Eigen::Matrix3d cap_covariance(const Eigen::Matrix3d& covariance, double sigma_max);
 
 
 class VoxelMap {

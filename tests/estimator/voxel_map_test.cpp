@@ -561,5 +561,21 @@ TEST(VoxelMapOptions, ConstructorRejectsUnusableOptions) {
   EXPECT_NO_THROW(VoxelMap{VoxelMapOptions{}});
 }
 
+// The pose covariance a laid point inherits: capped along its own axes, the small axes kept.
+TEST(VoxelMap, CapCovarianceClampsOnlyTheLargeAxes) {
+  const Eigen::Matrix3d axes =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, -0.5).normalized()).toRotationMatrix();
+  const Eigen::Vector3d variances(4.0, 1e-4, 2.5e-3);  // 2 m (a corridor's axis), 1 cm, 5 cm
+  const Eigen::Matrix3d covariance = axes * variances.asDiagonal() * axes.transpose();
+
+  EXPECT_TRUE(cap_covariance(covariance, -1.0).isApprox(covariance, 1e-15));
+  const Eigen::Matrix3d capped = cap_covariance(covariance, 0.02);
+  const Eigen::Vector3d expected(4e-4, 1e-4, 4e-4);
+  EXPECT_TRUE(capped.isApprox(axes * expected.asDiagonal() * axes.transpose(), 1e-12)) << capped;
+  // A cap above every sigma leaves it as it was; a cap of 0 removes it.
+  EXPECT_TRUE(cap_covariance(covariance, 3.0).isApprox(covariance, 1e-12));
+  EXPECT_LT(cap_covariance(covariance, 0.0).norm(), 1e-15);
+}
+
 }  // namespace
 }  // namespace livgo::lidar
