@@ -49,6 +49,8 @@ void validate(const VoxelMapOptions& o) {
   require(o.max_points_per_voxel >= 1, "max_points_per_voxel must be >= 1");
   require(!(o.map_radius_m <= 0.0) && !std::isnan(o.map_radius_m), "map_radius_m must be > 0");
   require(std::isfinite(o.sigma_gate) && o.sigma_gate > 0.0, "sigma_gate must be > 0");
+  require(!std::isnan(o.laid_position_sigma_max_m),
+          "laid_position_sigma_max_m must be a number (negative: no cap)");
 }
 
 bool finite_point(const Eigen::Vector3d& p, const Eigen::Matrix3d& cov) {

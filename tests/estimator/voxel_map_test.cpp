@@ -558,6 +558,11 @@ TEST(VoxelMapOptions, ConstructorRejectsUnusableOptions) {
   o = VoxelMapOptions{};
   o.planar_threshold_layer_scale = 0.0;
   EXPECT_THROW(VoxelMap{o}, Error);
+  o = VoxelMapOptions{};
+  o.laid_position_sigma_max_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(VoxelMap{o}, Error);
+  o.laid_position_sigma_max_m = -1.0;  // no cap
+  EXPECT_NO_THROW(VoxelMap{o});
   EXPECT_NO_THROW(VoxelMap{VoxelMapOptions{}});
 }
 
