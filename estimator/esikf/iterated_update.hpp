@@ -12,7 +12,6 @@
 
 namespace livgo::esikf {
 
-// A model linearised at one state: residual r = z - h(x), Jacobian of h over the error-state
 // What a dropped position direction d leaves to the prior (Linearization::freeze_weak_motion).
 enum class WeakMotionFreeze : std::uint8_t {
   off,                // nothing: the rows' corrections reach p, v and biases along d
@@ -20,6 +19,7 @@ enum class WeakMotionFreeze : std::uint8_t {
   with_accel_bias,    // also the accelerometer bias along R^T d
 };
 
+// A model linearised at one state: residual r = z - h(x), Jacobian of h over the error-state
 // columns it touches, and independent measurement noise (variance per row).
 struct Linearization {
   Eigen::VectorXd residual;

@@ -270,7 +270,6 @@ TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
   P0(idx::accel_bias, idx::pos + 2) = P0(idx::pos + 2, idx::accel_bias) = 0.2;
   using F = WeakMotionFreeze;
   for (const F freeze : {F::off, F::position_velocity, F::with_accel_bias}) {
-    const int f = static_cast<int>(freeze);
     State x;
     Covariance P = P0;
     WeakDirectionModel model(100.0, 0.0);
@@ -295,8 +294,11 @@ TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
     const double s = (H * P0 * H.transpose())(0, 0) + v;
     const ErrorVector K = P0 * H.transpose() / s;
     ErrorVector Ks = K;
-    if (f > 0) Ks[idx::pos] = Ks[idx::vel] = 0.0;  // the frozen direction is G's x
-    if (f > 1) Ks[idx::accel_bias] = 0.0;           // R = I: the body's x
+    const bool frozen_motion = freeze != F::off;
+    const bool frozen_bias = freeze == F::with_accel_bias;
+    if (frozen_motion) Ks[idx::pos] = Ks[idx::vel] = 0.0;  // the frozen direction is G's x
+    if (frozen_bias) Ks[idx::accel_bias] = 0.0;            // R = I: the body's x
+    const int f = static_cast<int>(freeze);  // for the messages
     const Covariance IKH = Covariance::Identity() - Ks * H;
     const Covariance expected = IKH * P0 * IKH.transpose() + v * Ks * Ks.transpose();
     EXPECT_LT((P - expected).norm(), 1e-6) << f;
@@ -304,8 +306,8 @@ TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
     EXPECT_NEAR(x.p.x(), Ks[idx::pos] * innovation, 1e-6) << f;
     EXPECT_NEAR(x.v.x(), Ks[idx::vel] * innovation, 1e-6) << f;
     EXPECT_NEAR(x.accel_bias.x(), Ks[idx::accel_bias] * innovation, 1e-6) << f;
-    EXPECT_EQ(x.accel_bias.x() == 0.0, f > 1) << f;
-    if (f > 0) {
+    EXPECT_EQ(x.accel_bias.x() == 0.0, frozen_bias) << f;
+    if (frozen_motion) {
       EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
       EXPECT_NEAR(x.v.x(), 0.0, 1e-12);
       EXPECT_NEAR(P(idx::pos, idx::pos), P0(idx::pos, idx::pos), 1e-12);

@@ -301,9 +301,6 @@ TEST(PointToPlane, PlaneNoiseInformationIsTheNormalErrorOverTheVariance) {
   EXPECT_NEAR((capped.block<3, 3>(3, 3).trace()), 2.0, 1e-12);  // trace 1 over variance 0.5
 }
 
-// The weak-direction rule must drop the same pose directions with the offset's columns as
-// without them (plus the offset's own null space): on a bare floor the horizontal position is
-// weak; with the offset held (tiny prior) the update lands where the 6-column one does.
 // A 20 m floor 2 m below the sensor (1 m voxels, its height waved by bump_m) and a scan of
 // 300 points on it.
 struct FloorScene {
@@ -330,6 +327,9 @@ FloorScene floor_scene(double bump_m) {
   return f;
 }
 
+// The weak-direction rule must drop the same pose directions with the offset's columns as
+// without them (plus the offset's own null space): on a bare floor the horizontal position is
+// weak; with the offset held (tiny prior) the update lands where the 6-column one does.
 TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
   const FloorScene f = floor_scene(0.02);
   const VoxelMap& map = f.map;
