@@ -32,7 +32,7 @@ lidar_update:
 # laid there gave almost no information once structure came back (seed 1 at the exit: lambda_min
 # 100-2000 m^-2 for 5 s, 8000-50000 with the cap). LIO ATE median (range) in m, with the two
 # settings above: seeds 1-18 0.76 (0.27-2.43) against 1.11; seeds 19-27 0.55 (0.28-3.20)
-# against 0.60; better on 14 of 27. 2 cm: 0.81 (0.09-4.68) on seeds 1-18.
+# against 0.60; better on 14 of 27. Seeds 1-18 at 0 / 2 / 10 / 20 cm: 1.23, 0.81, 0.89, 1.03.
 voxel_map:
   laid_position_sigma_max_m: 0.05
 # The outputs after the georeference are the run smoothed backwards (Rauch-Tung-Striebel):

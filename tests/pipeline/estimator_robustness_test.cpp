@@ -3,6 +3,7 @@
 // Whatever happens it must skip or re-localise with a reason, and never produce a NaN state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <variant>
 
@@ -45,11 +46,12 @@ struct RunResult {
   eval::Trajectory trajectory;
 };
 
-// Feeds the log through `edit` (which may change or drop a message: return false to drop).
+// Feeds the log through `edit` (which may change or drop a message: return false to drop),
+// with the log's options or `options`.
 template <class Edit>
-RunResult run(Edit&& edit) {
+RunResult run(Edit&& edit, const EstimatorOptions* options = nullptr) {
   const Log& log = campus_log();
-  Estimator estimator(log.options);
+  Estimator estimator(options ? *options : log.options);
   RunResult r;
   auto drain = [&] {
     FrameResult f;
@@ -142,6 +144,35 @@ TEST(EstimatorRobustness, ImuGapOfSeveralSecondsRelocalises) {
   EXPECT_GE(count_reason(r, "IMU gap"), 20u);
   // After the gap the LiDAR re-localises in the existing map: the trajectory stays usable.
   EXPECT_LT(test::lio_ate_m(r.trajectory, test::lio_log_dir()), 0.5);
+}
+
+// voxel_map.laid_position_sigma_max_m reaches the points the estimator lays. With every
+// position direction left to the IMU (a floor no scan reaches) the position sigma grows by
+// dead reckoning; laid with all of it, the map gives later scans less information than laid
+// with the cap, the corridor's exit in miniature.
+TEST(EstimatorRobustness, LaidPointsInheritTheCappedPositionCovariance) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const auto late_lambda = [&](double cap) {
+    EstimatorOptions o = campus_log().options;
+    o.lidar_update.min_information = 1e12;
+    o.voxel_map.laid_position_sigma_max_m = cap;
+    const RunResult r = run([](ingest::SensorMessage&) { return true; }, &o);
+    expect_all_finite(r);
+    std::vector<double> lambda;
+    for (const auto& f : r.frames) {
+      if (f.status == FrameStatus::ok && diff_seconds(f.t, campus_log().messages.front().t) > 15) {
+        lambda.push_back(f.degeneracy.lambda_min_position);
+      }
+    }
+    EXPECT_GT(lambda.size(), 10u);
+    std::sort(lambda.begin(), lambda.end());
+    return lambda.empty() ? 0.0 : lambda[lambda.size() / 2];
+  };
+  const double uncapped = late_lambda(-1.0);
+  const double capped = late_lambda(0.05);
+  const double wide = late_lambda(1e3);  // above every sigma: no cap, up to rounding
+  EXPECT_NEAR(wide, uncapped, 1e-3 * uncapped);
+  EXPECT_GT(capped, 10.0 * uncapped);  // 11530 against 16 m^-2 when written
 }
 
 TEST(EstimatorRobustness, TimestampJumpBackwardsIsDropped) {
