@@ -508,6 +508,14 @@ void Estimator::process_scan(const LidarScan& scan) {
     }
     lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, update_options,
                                    map_offset_estimated());
+    const bool was_held = lidar::holds_accel_bias(options_.lidar_update, accel_bias_hold_);
+    accel_bias_hold_ = lidar::next_accel_bias_hold(options_.lidar_update, accel_bias_hold_,
+                                                   state_.R, state_.gravity);
+    if (was_held && accel_bias_hold_.turned) {
+      events_.push_back("horizontal accelerometer bias estimated from " + state_.t.to_iso_gpst() +
+                        " on (the rig has turned)");
+    }
+    model.hold_horizontal_accel_bias(lidar::holds_accel_bias(options_.lidar_update, accel_bias_hold_));
     const esikf::UpdateResult u =
         esikf::iterated_update(state_, covariance_, model, options_.update, tdcp_anchor());
     r.points_matched = model.matched();

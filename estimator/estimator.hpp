@@ -249,6 +249,7 @@ class Estimator {
   std::deque<fusion::GnssEpochReport> gnss_reports_;
   lidar::DegeneracyMeasure last_degeneracy_;
   lidar::WeakFloorState weak_floor_;  // lidar_update.weak_floor_hysteresis's state
+  lidar::AccelBiasHold accel_bias_hold_;  // lidar_update.hold_accel_bias_until_turn_deg's
   std::deque<FrameResult> results_;
   std::vector<std::string> events_;
   std::map<std::string, size_t> drops_;

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 
 namespace livgo::esikf {
 
@@ -206,17 +207,31 @@ ErrorVector consider_step(const Linearization& lin, const Covariance& P,
   return step.head<idx::dim>();
 }
 
-// The projector onto the frozen state directions (Linearization::freeze_weak_motion).
+// The projector onto the frozen state directions (Linearization::freeze_weak_motion and
+// held_accel_bias). The accelerometer-bias directions of both can overlap (a horizontal weak
+// direction is held twice before the first turn), so that block is the projector onto their
+// span, not the sum of their outer products.
 Covariance frozen_projector(const Linearization& lin, const NormalEquations& ne,
                             const State& x) {
   Covariance Pi = Covariance::Zero();
+  Eigen::Matrix<double, 3, Eigen::Dynamic> bias_dirs(3, 0);
+  const auto add_bias_dir = [&](const Eigen::Vector3d& b) {
+    bias_dirs.conservativeResize(Eigen::NoChange, bias_dirs.cols() + 1);
+    bias_dirs.col(bias_dirs.cols() - 1) = b;
+  };
   for (int i = 0; i < ne.weak_positions.cols(); ++i) {
     const Eigen::Vector3d d = ne.weak_positions.col(i);
     Pi.block<3, 3>(idx::pos, idx::pos) += d * d.transpose();
     Pi.block<3, 3>(idx::vel, idx::vel) += d * d.transpose();
-    if (lin.freeze_weak_motion == WeakMotionFreeze::with_accel_bias) {
-      const Eigen::Vector3d b = x.R.transpose() * d;
-      Pi.block<3, 3>(idx::accel_bias, idx::accel_bias) += b * b.transpose();
+    if (lin.freeze_weak_motion == WeakMotionFreeze::with_accel_bias) add_bias_dir(x.R.transpose() * d);
+  }
+  for (int i = 0; i < lin.held_accel_bias.cols(); ++i) add_bias_dir(lin.held_accel_bias.col(i));
+  if (bias_dirs.cols() > 0) {
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(bias_dirs, Eigen::ComputeThinU);
+    for (int i = 0; i < svd.singularValues().size(); ++i) {
+      if (svd.singularValues()[i] < 1e-6) break;  // sorted: the rest is a repeated direction
+      const Eigen::Vector3d u = svd.matrixU().col(i);
+      Pi.block<3, 3>(idx::accel_bias, idx::accel_bias) += u * u.transpose();
     }
   }
   return Pi;
@@ -271,7 +286,7 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
       posterior_cov = A_ldlt.solve(Covariance::Identity());
       // Skipped with a consider block (the GNSS's TDCP anchor, which the LiDAR update also
       // carries once the fusion runs): its cross-covariance would need the same gain.
-      if (ne.weak_positions.cols() > 0 && !has_consider) {
+      if ((ne.weak_positions.cols() > 0 || lin.held_accel_bias.cols() > 0) && !has_consider) {
         // Schmidt update of the frozen directions: gain S K, S = I - Pi; with K H = M A and
         // K V K^T = M A M (M the full posterior, A the information):
         //   P+ = (I - S M A) P (I - S M A)^T + S M A M S^T.

@@ -49,6 +49,11 @@ struct Linearization {
   // freeze on, those components are Schmidt ("consider") states of this update: not
   // corrected, their covariance and cross-covariances updated consistently (Joseph form).
   WeakMotionFreeze freeze_weak_motion = WeakMotionFreeze::off;
+  // Accelerometer-bias directions (body frame, at the linearisation point) the update leaves
+  // to the prior as Schmidt states, whatever the rows' geometry: the horizontal bias before
+  // the rig has turned, where only its sum with the gravity tilt is observable and every
+  // correction of it is the LiDAR's correlated map errors (PointToPlaneModel). Empty: none.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> held_accel_bias;
   bool drops_weak_directions() const {
     return min_information > 0.0 || (noise_information_factor > 0.0 && noise_information.size() > 0);
   }

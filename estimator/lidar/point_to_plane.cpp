@@ -33,6 +33,9 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
               {"with_accel_bias", esikf::WeakMotionFreeze::with_accel_bias}},
           "along a dropped position direction the update does not correct position and "
           "velocity (position_velocity), nor the accelerometer bias along it (with_accel_bias)");
+  s.field("hold_accel_bias_until_turn_deg", hold_accel_bias_until_turn_deg,
+          "the update leaves the horizontal accelerometer bias alone until the rig has "
+          "turned by this much about gravity, deg (0: off)");
   s.field("rotation_scale_m", rotation_scale_m,
           "rotation information is counted at this lever, m (rad -> m)");
   s.field("shared_plane_errors", shared_plane_errors,
@@ -52,6 +55,33 @@ std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vect
     out.push_back(imu_R_lidar * c * imu_R_lidar.transpose());
   }
   return out;
+}
+
+AccelBiasHold next_accel_bias_hold(const PointToPlaneOptions& options, AccelBiasHold hold,
+                                   const Eigen::Matrix3d& G_R_I, const Eigen::Vector3d& gravity) {
+  if (options.hold_accel_bias_until_turn_deg <= 0.0 || hold.turned) return hold;
+  const Eigen::Vector3d up = -gravity.normalized();
+  const auto horizontal = [&](int axis) {
+    const Eigen::Vector3d a = G_R_I.col(axis);
+    return Eigen::Vector3d(a - up * up.dot(a));
+  };
+  if (!hold.has_reference) {
+    int best = 0;
+    for (int a = 1; a < 3; ++a) {
+      if (horizontal(a).norm() > horizontal(best).norm()) best = a;
+    }
+    hold.has_reference = true;
+    hold.axis = best;
+    hold.heading = horizontal(best).normalized();
+    return hold;
+  }
+  const Eigen::Vector3d now = horizontal(hold.axis);
+  if (now.norm() < 1e-3) return hold;  // the axis points up: no heading to read
+  const double cos_turn = std::clamp(now.normalized().dot(hold.heading), -1.0, 1.0);
+  if (std::acos(cos_turn) * 180.0 / M_PI >= options.hold_accel_bias_until_turn_deg) {
+    hold.turned = true;
+  }
+  return hold;
 }
 
 WeakFloorState next_weak_floor_state(const PointToPlaneOptions& options, WeakFloorState state,
@@ -144,6 +174,10 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   // which the GNSS resolves: nothing is frozen then.
   out.freeze_weak_motion =
       estimate_map_offset_ ? esikf::WeakMotionFreeze::off : options_.freeze_weak_motion;
+  out.held_accel_bias.resize(3, 0);
+  if (hold_accel_bias_ && !estimate_map_offset_) {
+    out.held_accel_bias = x.R.transpose() * esikf::s2_basis(x.gravity);
+  }
   out.column_scale.resize(cols);
   out.column_scale.head<3>().setConstant(options_.rotation_scale_m);
   out.column_scale.tail(cols - 3).setConstant(1.0);

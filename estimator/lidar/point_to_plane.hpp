@@ -38,6 +38,12 @@ struct PointToPlaneOptions {
   // and 0.60 against 1.31 on seeds 19-27 (README, "The corridor against its entry state").
   // config/presets/handheld.yaml sets both.
   esikf::WeakMotionFreeze freeze_weak_motion = esikf::WeakMotionFreeze::off;
+  // The horizontal accelerometer bias is left to the prior (Linearization::held_accel_bias)
+  // until the rig has turned by this much about gravity since the first update. A static start
+  // leaves only the sum of that bias and the gravity tilt known, and so does a straight walk;
+  // without the hold the LiDAR's correlated map errors make the filter sure of a bias that is
+  // still off by the whole prior, and the first turn splits its correction wrongly. 0: off.
+  double hold_accel_bias_until_turn_deg = 0.0;
   double rotation_scale_m = 10.0;
   // Position directions with less information than this many times what the planes' normal
   // errors alone would give follow the IMU too (Linearization::noise_information); 0: off.
@@ -67,6 +73,20 @@ WeakFloorState next_weak_floor_state(const PointToPlaneOptions& options, WeakFlo
                                      double smoothed_position_information);
 double weak_direction_floor(const PointToPlaneOptions& options, const WeakFloorState& state);
 
+// The hold of PointToPlaneOptions::hold_accel_bias_until_turn_deg: the heading reference is
+// the body axis most nearly horizontal at the first update, projected onto the horizontal.
+struct AccelBiasHold {
+  bool has_reference = false;
+  int axis = 0;                    // body axis whose heading is tracked
+  Eigen::Vector3d heading{1, 0, 0};  // its horizontal direction at the reference, unit, in G
+  bool turned = false;             // the heading has left the band once: no more hold
+};
+AccelBiasHold next_accel_bias_hold(const PointToPlaneOptions& options, AccelBiasHold hold,
+                                   const Eigen::Matrix3d& G_R_I, const Eigen::Vector3d& gravity);
+inline bool holds_accel_bias(const PointToPlaneOptions& options, const AccelBiasHold& hold) {
+  return options.hold_accel_bias_until_turn_deg > 0.0 && !hold.turned;
+}
+
 // Adds one row's share of Linearization::noise_information over the model's columns
 // (rotation, position[, map offset]): the information its plane's normal error alone gives.
 void add_plane_noise_information(const Eigen::Matrix3d& normal_covariance, double variance,
@@ -85,6 +105,9 @@ class PointToPlaneModel : public esikf::MeasurementModel {
   bool linearize(const esikf::State& x, bool reassociate, esikf::Linearization& out) override;
 
   size_t matched() const { return matches_.size(); }
+  // Leave the accelerometer bias's horizontal part (perpendicular to the iterate's gravity)
+  // to the prior (PointToPlaneOptions::hold_accel_bias_until_turn_deg).
+  void hold_horizontal_accel_bias(bool hold) { hold_accel_bias_ = hold; }
 
  private:
   // The map is not modified during an update, so a match keeps its plane by address.
@@ -100,6 +123,7 @@ class PointToPlaneModel : public esikf::MeasurementModel {
   Eigen::Matrix3d prior_rot_cov_, prior_pos_cov_;
   PointToPlaneOptions options_;
   bool estimate_map_offset_;
+  bool hold_accel_bias_ = false;
   std::vector<Match> matches_;
 };
 

@@ -322,6 +322,51 @@ TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
   }
 }
 
+// Held accelerometer-bias directions (Linearization::held_accel_bias) are Schmidt states too,
+// also where they overlap the weak direction's frozen bias: here both hold the body's x, and
+// the projector must count it once (summed outer products would give it gain -K).
+TEST(IteratedUpdate, HeldAccelBiasIsASchmidtUpdate) {
+  Covariance P0 = Covariance::Identity();
+  for (int a = 0; a < 3; ++a) {
+    P0(idx::accel_bias + a, idx::pos + 2) = P0(idx::pos + 2, idx::accel_bias + a) = 0.2 + 0.1 * a;
+  }
+  for (const bool with_weak_freeze : {false, true}) {
+    State x;
+    Covariance P = P0;
+    WeakDirectionModel model(100.0, 0.0);
+    class Held : public MeasurementModel {
+     public:
+      Held(WeakDirectionModel& m, bool freeze) : m_(m), freeze_(freeze) {}
+      bool linearize(const State& s, bool re, Linearization& out) override {
+        const bool ok = m_.linearize(s, re, out);
+        out.freeze_weak_motion = freeze_ ? WeakMotionFreeze::with_accel_bias : WeakMotionFreeze::off;
+        out.held_accel_bias = Eigen::Matrix<double, 3, 2>::Identity();  // body x and y
+        return ok;
+      }
+      WeakDirectionModel& m_;
+      bool freeze_;
+    } held(model, with_weak_freeze);
+    const UpdateResult r = iterated_update(x, P, held, IteratedUpdateOptions{});
+    ASSERT_TRUE(r.applied);
+    Eigen::Matrix<double, 1, idx::dim> H = Eigen::Matrix<double, 1, idx::dim>::Zero();
+    H(0, idx::pos + 2) = 1.0;
+    const double v = 1e-4;
+    const ErrorVector K = P0 * H.transpose() / ((H * P0 * H.transpose())(0, 0) + v);
+    ErrorVector Ks = K;
+    Ks[idx::accel_bias] = Ks[idx::accel_bias + 1] = 0.0;
+    if (with_weak_freeze) Ks[idx::pos] = Ks[idx::vel] = 0.0;
+    const Covariance IKH = Covariance::Identity() - Ks * H;
+    const Covariance expected = IKH * P0 * IKH.transpose() + v * Ks * Ks.transpose();
+    EXPECT_LT((P - expected).norm(), 1e-6) << with_weak_freeze;
+    const double innovation = 0.5;
+    EXPECT_NEAR(x.accel_bias.x(), 0.0, 1e-12) << with_weak_freeze;
+    EXPECT_NEAR(x.accel_bias.y(), 0.0, 1e-12) << with_weak_freeze;
+    EXPECT_NEAR(x.accel_bias.z(), K[idx::accel_bias + 2] * innovation, 1e-6) << with_weak_freeze;
+    EXPECT_GT(std::abs(x.accel_bias.z()), 0.1);  // the one bias direction not held moves
+    EXPECT_NEAR(P(idx::accel_bias, idx::accel_bias), P0(idx::accel_bias, idx::accel_bias), 1e-12);
+  }
+}
+
 // Rows in groups that share an error (points on one fitted plane): the update must equal the
 // Kalman update with the rows' full covariance V + U Sigma U^T, also when Sigma is singular
 // (a plane's covariance is), and some rows have no group.

@@ -390,6 +390,67 @@ TEST(PointToPlane, FreezeWeakMotionKeepsTheHorizontalVelocityOverAFloor) {
   EXPECT_GT(std::abs(velocity_x(F::with_accel_bias, true)), 0.01);
 }
 
+// The horizontal accelerometer-bias hold: released once the heading about gravity has
+// turned by the threshold from the first update's, not by the gait's sway, not by a pitch
+// that points the tracked axis up, and never re-armed.
+TEST(PointToPlane, AccelBiasHoldEndsAtTheFirstTurn) {
+  PointToPlaneOptions o;
+  const Eigen::Vector3d g(0.0, 0.0, -9.81);
+  const auto yaw = [](double deg) { return so3::exp(Eigen::Vector3d(0, 0, deg * M_PI / 180.0)); };
+  const auto roll = [](double deg) { return so3::exp(Eigen::Vector3d(deg * M_PI / 180.0, 0, 0)); };
+  const auto pitch = [](double deg) { return so3::exp(Eigen::Vector3d(0, deg * M_PI / 180.0, 0)); };
+  EXPECT_FALSE(holds_accel_bias(o, {}));  // off by default
+  EXPECT_FALSE(next_accel_bias_hold(o, {}, yaw(30), g).has_reference);
+  o.hold_accel_bias_until_turn_deg = 20.0;
+  AccelBiasHold h = next_accel_bias_hold(o, {}, yaw(30), g);  // the reference heading
+  ASSERT_TRUE(h.has_reference);
+  EXPECT_EQ(h.axis, 0);
+  EXPECT_TRUE(holds_accel_bias(o, h));
+  h = next_accel_bias_hold(o, h, yaw(30) * roll(8) * pitch(5), g);  // sway
+  EXPECT_TRUE(holds_accel_bias(o, h));
+  h = next_accel_bias_hold(o, h, yaw(30 - 19), g);
+  EXPECT_TRUE(holds_accel_bias(o, h));
+  h = next_accel_bias_hold(o, h, yaw(30) * pitch(-90), g);  // body x up: no heading
+  EXPECT_TRUE(holds_accel_bias(o, h));
+  h = next_accel_bias_hold(o, h, yaw(30 - 21), g);
+  EXPECT_FALSE(holds_accel_bias(o, h));
+  h = next_accel_bias_hold(o, h, yaw(30), g);  // back on the first heading: still released
+  EXPECT_FALSE(holds_accel_bias(o, h));
+  // A rig whose x looks up at the start tracks its most horizontal axis instead.
+  const AccelBiasHold up = next_accel_bias_hold(o, {}, pitch(-85), g);
+  EXPECT_NE(up.axis, 0);
+}
+
+// The model hands the held directions to the update: the bias's two directions perpendicular
+// to gravity, in the body frame; none once the map offset is estimated (the GNSS resolves
+// the bias then).
+TEST(PointToPlane, HeldAccelBiasIsTheHorizontalPlaneInTheBody) {
+  const FloorScene f = floor_scene(0.0);
+  esikf::State x;
+  x.R = so3::exp(Eigen::Vector3d(0.02, -0.01, 0.7));
+  const esikf::Covariance P = esikf::Covariance::Identity() * 1e-2;
+  for (const bool with_offset : {false, true}) {
+    PointToPlaneModel model(f.map, f.body, f.cov, P, PointToPlaneOptions{}, with_offset);
+    model.hold_horizontal_accel_bias(true);
+    esikf::Linearization lin;
+    ASSERT_TRUE(model.linearize(x, true, lin));
+    if (with_offset) {
+      EXPECT_EQ(lin.held_accel_bias.cols(), 0);
+      continue;
+    }
+    ASSERT_EQ(lin.held_accel_bias.cols(), 2);
+    const Eigen::Vector3d up_body = -(x.R.transpose() * x.gravity).normalized();
+    for (int c = 0; c < 2; ++c) {
+      EXPECT_NEAR(lin.held_accel_bias.col(c).norm(), 1.0, 1e-12);
+      EXPECT_NEAR(lin.held_accel_bias.col(c).dot(up_body), 0.0, 1e-12);
+    }
+    EXPECT_NEAR(lin.held_accel_bias.col(0).dot(lin.held_accel_bias.col(1)), 0.0, 1e-12);
+    model.hold_horizontal_accel_bias(false);
+    ASSERT_TRUE(model.linearize(x, false, lin));
+    EXPECT_EQ(lin.held_accel_bias.cols(), 0);
+  }
+}
+
 // The point of the map offset: a LiDAR-held state follows an absolute fix, and the map
 // follows with it, instead of the next scan pulling the state back onto the old map.
 TEST(PointToPlane, WithMapOffsetAnAbsoluteFixMovesStateAndMap) {
