@@ -3,6 +3,8 @@
 // Whatever happens it must skip or re-localise with a reason, and never produce a NaN state.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <variant>
@@ -173,6 +175,40 @@ TEST(EstimatorRobustness, LaidPointsInheritTheCappedPositionCovariance) {
   const double wide = late_lambda(1e3);  // above every sigma: no cap, up to rounding
   EXPECT_NEAR(wide, uncapped, 1e-3 * uncapped);
   EXPECT_GT(capped, 10.0 * uncapped);  // 11530 against 16 m^-2 when written
+}
+
+// lidar_update.hold_accel_bias_until_turn_deg reaches the update: the 20 s log walks one
+// heading, so with the hold the horizontal accelerometer bias keeps its prior's sigma to the
+// end; with a threshold the gait's sway passes it is released (and says so) and the LiDAR's
+// frames make the filter surer of it, as they do without the hold.
+TEST(EstimatorRobustness, HorizontalAccelBiasIsHeldUntilTheRigTurns) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const auto last_horizontal_sigma = [&](double turn_deg, size_t* released) {
+    EstimatorOptions o = campus_log().options;
+    o.lidar_update.hold_accel_bias_until_turn_deg = turn_deg;
+    const RunResult r = run([](ingest::SensorMessage&) { return true; }, &o);
+    expect_all_finite(r);
+    *released = 0;
+    for (const auto& e : r.events) *released += e.find("the rig has turned") != std::string::npos;
+    const FrameResult& f = r.frames.back();
+    const Eigen::Matrix<double, 3, 2> B = f.state.R.transpose() * esikf::s2_basis(f.state.gravity);
+    const Eigen::Matrix2d horizontal =
+        B.transpose() *
+        f.covariance.block<3, 3>(esikf::idx::accel_bias, esikf::idx::accel_bias) * B;
+    return std::sqrt(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(horizontal).eigenvalues()[0]);
+  };
+  const double prior = campus_log().options.imu_init.accel_bias_sigma_mps2;
+  size_t released = 0;
+  const double held = last_horizontal_sigma(20.0, &released);
+  EXPECT_EQ(released, 0u);
+  EXPECT_GT(held, 0.98 * prior);
+  const double sway = last_horizontal_sigma(0.2, &released);
+  EXPECT_EQ(released, 1u);
+  const double off = last_horizontal_sigma(0.0, &released);
+  EXPECT_EQ(released, 0u);
+  // When written: held 10.04, released at the sway 9.37, never held 8.79 mm/s^2 (prior 10).
+  EXPECT_LT(off, 0.95 * held) << "prior " << prior;
+  EXPECT_LT(sway, 0.97 * held) << "prior " << prior;
 }
 
 TEST(EstimatorRobustness, TimestampJumpBackwardsIsDropped) {
