@@ -78,6 +78,7 @@ Estimator::Estimator(EstimatorOptions options)
                    esikf::ImuWhiteNoise{options_.rig.imu.gyro_noise, options_.rig.imu.accel_noise}),
       map_(std::make_unique<lidar::VoxelMap>(options_.voxel_map)),
       degeneracy_(options_.degeneracy) {
+  lidar::validate(options_.lidar_update);
   if (options_.gnss.enable) {
     gnss_ = std::make_unique<fusion::GnssFusion>(options_.gnss, options_.rig.gnss.lever_arm_guess,
                                                  options_.degeneracy.threshold);

@@ -27,6 +27,17 @@ gnss:
 lidar_update:
   min_information: 2500
   freeze_weak_motion: with_accel_bias
+  # Until the rig has turned by 20 degrees about gravity, the LiDAR update leaves the
+  # horizontal accelerometer bias to its prior (Schmidt states). A static start knows only the
+  # sum of that bias and the gravity tilt, and so does a walk along one heading; without the
+  # hold the young map's correlated errors made the filter sure of a bias still 20-30 mm/s^2
+  # off, and the first turn split its correction wrongly (the north error before the
+  # corridor). LIO ATE median (range) in m over campus seeds 1-27, with the settings here:
+  # 0.54 (0.16-1.52) against 0.72 (0.27-3.20), better on 18 of 27; 5 / 10 / 45 degrees:
+  # 0.40 / 0.52 / 0.60 (5 and 10 release within 0.6 s of 20 on this walk, so their spread is
+  # the seeds' chaos). Fused (dual rejection, seeds 1-18), median ENU / ATE 0.41 / 0.082
+  # against 0.40 / 0.079 m.
+  hold_accel_bias_until_turn_deg: 20
 # A laid point inherits at most 5 cm of its pose's position sigma (the default inherits all of
 # it, as FAST-LIVO2 does). After the corridor's dead reckoning that sigma is metres, and the map
 # laid there gave almost no information once structure came back (seed 1 at the exit: lambda_min

@@ -5,6 +5,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "core/error.hpp"
 #include "core/lie.hpp"
 
 namespace livgo::lidar {
@@ -55,6 +56,15 @@ std::vector<Eigen::Matrix3d> imu_frame_covariances(const std::vector<Eigen::Vect
     out.push_back(imu_R_lidar * c * imu_R_lidar.transpose());
   }
   return out;
+}
+
+void validate(const PointToPlaneOptions& o) {
+  const auto require = [](bool ok, const char* what) {
+    if (!ok) throw Error(std::string("lidar_update: ") + what);
+  };
+  require(!std::isnan(o.min_information), "min_information must be a number");
+  require(std::isfinite(o.hold_accel_bias_until_turn_deg) && o.hold_accel_bias_until_turn_deg <= 180.0,
+          "hold_accel_bias_until_turn_deg must be at most 180 (0: off)");
 }
 
 AccelBiasHold next_accel_bias_hold(const PointToPlaneOptions& options, AccelBiasHold hold,

@@ -61,6 +61,9 @@ struct PointToPlaneOptions {
   void bind(ConfigSection& s);
 };
 
+// Throws livgo::Error naming the key for a value no update can use.
+void validate(const PointToPlaneOptions& options);
+
 // The weak-direction hysteresis (PointToPlaneOptions::weak_floor_hysteresis). It arms once
 // the smoothed position information has reached the raised floor (a young map's first frames,
 // weak because the map is, are left alone); armed, the raised floor holds from a frame below

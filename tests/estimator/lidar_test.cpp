@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/error.hpp"
 #include "core/lie.hpp"
 #include "estimator/lidar/degeneracy.hpp"
 #include "estimator/lidar/point_to_plane.hpp"
@@ -419,6 +420,22 @@ TEST(PointToPlane, AccelBiasHoldEndsAtTheFirstTurn) {
   // A rig whose x looks up at the start tracks its most horizontal axis instead.
   const AccelBiasHold up = next_accel_bias_hold(o, {}, pitch(-85), g);
   EXPECT_NE(up.axis, 0);
+}
+
+TEST(PointToPlane, OptionsThatNoUpdateCanUseAreRejected) {
+  PointToPlaneOptions o;
+  EXPECT_NO_THROW(validate(o));
+  for (const double deg : {-1.0, 20.0, 180.0}) {
+    o.hold_accel_bias_until_turn_deg = deg;
+    EXPECT_NO_THROW(validate(o)) << deg;
+  }
+  for (const double deg : {std::nan(""), HUGE_VAL, 181.0}) {
+    o.hold_accel_bias_until_turn_deg = deg;
+    EXPECT_THROW(validate(o), Error) << deg;
+  }
+  o = PointToPlaneOptions{};
+  o.min_information = std::nan("");
+  EXPECT_THROW(validate(o), Error);
 }
 
 // The model hands the held directions to the update: the bias's two directions perpendicular
