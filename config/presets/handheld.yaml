@@ -35,7 +35,8 @@ lidar_update:
   # corridor). LIO ATE median (range) in m over campus seeds 1-27, with the settings here:
   # 0.54 (0.16-1.52) against 0.72 (0.27-3.20), better on 18 of 27; 5 / 10 / 45 degrees:
   # 0.40 / 0.52 / 0.60 (5 and 10 release within 0.6 s of 20 on this walk, so their spread is
-  # the seeds' chaos). Fused (dual rejection, seeds 1-18), median ENU / ATE 0.41 / 0.082
+  # the seeds' chaos). On seeds 28-36, simulated after the choice, no gain: 0.70 (0.15-4.57)
+  # against 0.73 (0.17-3.21). Fused (dual rejection, seeds 1-18), median ENU / ATE 0.41 / 0.082
   # against 0.40 / 0.079 m.
   hold_accel_bias_until_turn_deg: 20
 # A laid point inherits at most 5 cm of its pose's position sigma (the default inherits all of
