@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <functional>
 #include <random>
 
 #include "core/lie.hpp"
@@ -230,6 +231,22 @@ class WeakDirectionModel : public MeasurementModel {
   double floor_, x_noise_;
 };
 
+// WeakDirectionModel with its linearisation edited (freeze, held directions) by `edit`.
+class EditedWeakDirectionModel : public MeasurementModel {
+ public:
+  EditedWeakDirectionModel(WeakDirectionModel& model, std::function<void(Linearization&)> edit)
+      : model_(model), edit_(std::move(edit)) {}
+  bool linearize(const State& s, bool reassociate, Linearization& out) override {
+    const bool ok = model_.linearize(s, reassociate, out);
+    edit_(out);
+    return ok;
+  }
+
+ private:
+  WeakDirectionModel& model_;
+  std::function<void(Linearization&)> edit_;
+};
+
 TEST(IteratedUpdate, WeakDirectionsAreLeftToThePrior) {
   struct Case {
     double floor, x_noise;
@@ -273,17 +290,7 @@ TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
     State x;
     Covariance P = P0;
     WeakDirectionModel model(100.0, 0.0);
-    class Frozen : public MeasurementModel {
-     public:
-      Frozen(WeakDirectionModel& m, WeakMotionFreeze f) : m_(m), f_(f) {}
-      bool linearize(const State& s, bool re, Linearization& out) override {
-        const bool ok = m_.linearize(s, re, out);
-        out.freeze_weak_motion = f_;
-        return ok;
-      }
-      WeakDirectionModel& m_;
-      WeakMotionFreeze f_;
-    } frozen(model, freeze);
+    EditedWeakDirectionModel frozen(model, [&](Linearization& l) { l.freeze_weak_motion = freeze; });
     const UpdateResult r = iterated_update(x, P, frozen, IteratedUpdateOptions{});
     ASSERT_TRUE(r.applied);
     EXPECT_NEAR(x.p.z(), 0.5, 1e-3);
@@ -334,18 +341,10 @@ TEST(IteratedUpdate, HeldAccelBiasIsASchmidtUpdate) {
     State x;
     Covariance P = P0;
     WeakDirectionModel model(100.0, 0.0);
-    class Held : public MeasurementModel {
-     public:
-      Held(WeakDirectionModel& m, bool freeze) : m_(m), freeze_(freeze) {}
-      bool linearize(const State& s, bool re, Linearization& out) override {
-        const bool ok = m_.linearize(s, re, out);
-        out.freeze_weak_motion = freeze_ ? WeakMotionFreeze::with_accel_bias : WeakMotionFreeze::off;
-        out.held_accel_bias = Eigen::Matrix<double, 3, 2>::Identity();  // body x and y
-        return ok;
-      }
-      WeakDirectionModel& m_;
-      bool freeze_;
-    } held(model, with_weak_freeze);
+    EditedWeakDirectionModel held(model, [&](Linearization& l) {
+      l.freeze_weak_motion = with_weak_freeze ? WeakMotionFreeze::with_accel_bias : WeakMotionFreeze::off;
+      l.held_accel_bias = Eigen::Matrix<double, 3, 2>::Identity();  // body x and y
+    });
     const UpdateResult r = iterated_update(x, P, held, IteratedUpdateOptions{});
     ASSERT_TRUE(r.applied);
     Eigen::Matrix<double, 1, idx::dim> H = Eigen::Matrix<double, 1, idx::dim>::Zero();
