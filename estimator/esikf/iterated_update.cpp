@@ -271,13 +271,15 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
                                lin.consider_jacobian.cols() == consider->size();
     const Cross C_it = has_consider ? Cross(J_inv * consider->cross) : Cross();
     ErrorVector step;
-    // Weak directions can only be dropped from the information, and shared errors are only
-    // modelled there, so that form is used then.
+    // Weak directions can only be dropped from the information, shared errors are only
+    // modelled there, and the Schmidt update of frozen or held states is written there, so
+    // that form is used then.
     // Rows correlated with a consider block need the joint prior of state and block instead.
     if (sees_consider) {
       step = consider_step(lin, P_it, C_it, consider->covariance, offset, posterior_cov,
                            posterior_cross);
-    } else if (lin.rows() > idx::dim || lin.drops_weak_directions() || lin.has_shared_errors()) {
+    } else if (lin.rows() > idx::dim || lin.drops_weak_directions() || lin.has_shared_errors() ||
+               lin.held_accel_bias.cols() > 0) {
       // Information form: (P^-1 + H^T V^-1 H) d = H^T V^-1 r - P^-1 offset.
       const Covariance P_inv = P_it.ldlt().solve(Covariance::Identity());
       const Covariance A = P_inv + ne.HtVH;

@@ -364,6 +364,19 @@ TEST(IteratedUpdate, HeldAccelBiasIsASchmidtUpdate) {
     EXPECT_GT(std::abs(x.accel_bias.z()), 0.1);  // the one bias direction not held moves
     EXPECT_NEAR(P(idx::accel_bias, idx::accel_bias), P0(idx::accel_bias, idx::accel_bias), 1e-12);
   }
+  // Two rows and no weak-direction floor would take the covariance form, which has no Schmidt
+  // update: the held directions must still be held.
+  State x;
+  Covariance P = P0;
+  WeakDirectionModel model(0.0, 0.0);
+  EditedWeakDirectionModel held(model, [](Linearization& l) {
+    l.held_accel_bias = Eigen::Matrix<double, 3, 2>::Identity();
+  });
+  ASSERT_TRUE(iterated_update(x, P, held, IteratedUpdateOptions{}).applied);
+  EXPECT_EQ(x.accel_bias.x(), 0.0);
+  EXPECT_EQ(x.accel_bias.y(), 0.0);
+  EXPECT_GT(std::abs(x.accel_bias.z()), 0.1);
+  EXPECT_NEAR(P(idx::accel_bias + 1, idx::accel_bias + 1), 1.0, 1e-12);
 }
 
 // Rows in groups that share an error (points on one fitted plane): the update must equal the
