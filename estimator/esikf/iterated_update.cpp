@@ -210,22 +210,19 @@ ErrorVector consider_step(const Linearization& lin, const Covariance& P,
 // The projector onto the frozen state directions (Linearization::freeze_weak_motion and
 // held_accel_bias). The accelerometer-bias directions of both can overlap (a horizontal weak
 // direction is held twice before the first turn), so that block is the projector onto their
-// span, not the sum of their outer products.
+// span, not the sum of their outer products. A weak direction off the held plane makes that
+// span all three axes: no bias component may move then. weak_positions is orthonormal.
 Covariance frozen_projector(const Linearization& lin, const NormalEquations& ne,
                             const State& x) {
   Covariance Pi = Covariance::Zero();
-  Eigen::Matrix<double, 3, Eigen::Dynamic> bias_dirs(3, 0);
-  const auto add_bias_dir = [&](const Eigen::Vector3d& b) {
-    bias_dirs.conservativeResize(Eigen::NoChange, bias_dirs.cols() + 1);
-    bias_dirs.col(bias_dirs.cols() - 1) = b;
-  };
-  for (int i = 0; i < ne.weak_positions.cols(); ++i) {
-    const Eigen::Vector3d d = ne.weak_positions.col(i);
-    Pi.block<3, 3>(idx::pos, idx::pos) += d * d.transpose();
-    Pi.block<3, 3>(idx::vel, idx::vel) += d * d.transpose();
-    if (lin.freeze_weak_motion == WeakMotionFreeze::with_accel_bias) add_bias_dir(x.R.transpose() * d);
-  }
-  for (int i = 0; i < lin.held_accel_bias.cols(); ++i) add_bias_dir(lin.held_accel_bias.col(i));
+  const Eigen::Matrix3d weak_projector = ne.weak_positions * ne.weak_positions.transpose();
+  Pi.block<3, 3>(idx::pos, idx::pos) = weak_projector;
+  Pi.block<3, 3>(idx::vel, idx::vel) = weak_projector;
+  const bool weak_bias = lin.freeze_weak_motion == WeakMotionFreeze::with_accel_bias;
+  const Eigen::Index weak = weak_bias ? ne.weak_positions.cols() : 0;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> bias_dirs(3, weak + lin.held_accel_bias.cols());
+  if (weak > 0) bias_dirs.leftCols(weak) = x.R.transpose() * ne.weak_positions;
+  bias_dirs.rightCols(lin.held_accel_bias.cols()) = lin.held_accel_bias;
   if (bias_dirs.cols() > 0) {
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(bias_dirs, Eigen::ComputeThinU);
     for (int i = 0; i < svd.singularValues().size(); ++i) {

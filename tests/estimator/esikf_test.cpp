@@ -377,6 +377,18 @@ TEST(IteratedUpdate, HeldAccelBiasIsASchmidtUpdate) {
   EXPECT_EQ(x.accel_bias.y(), 0.0);
   EXPECT_GT(std::abs(x.accel_bias.z()), 0.1);
   EXPECT_NEAR(P(idx::accel_bias + 1, idx::accel_bias + 1), 1.0, 1e-12);
+  // The weak direction's bias (body x) off the held plane (y, z): their span is every axis.
+  State y;
+  Covariance Py = P0;
+  WeakDirectionModel floored(100.0, 0.0);
+  EditedWeakDirectionModel off_plane(floored, [](Linearization& l) {
+    l.freeze_weak_motion = WeakMotionFreeze::with_accel_bias;
+    l.held_accel_bias = Eigen::Matrix<double, 3, 2>::Zero();
+    l.held_accel_bias(1, 0) = l.held_accel_bias(2, 1) = 1.0;
+  });
+  ASSERT_TRUE(iterated_update(y, Py, off_plane, IteratedUpdateOptions{}).applied);
+  EXPECT_EQ(y.accel_bias, Eigen::Vector3d::Zero());
+  EXPECT_NEAR(y.p.z(), 0.5, 1e-3);  // the kept row still applies
 }
 
 // Rows in groups that share an error (points on one fitted plane): the update must equal the
