@@ -5,8 +5,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "core/lie.hpp"
-
 namespace livgo::esikf {
 
 void ImuInitOptions::bind(ConfigSection& s) {
@@ -28,11 +26,6 @@ void ImuInitOptions::bind(ConfigSection& s) {
           "gyro bias prior after a static start (measured there)");
   s.field("static_gravity_sigma_rad", static_gravity_sigma_rad,
           "gravity direction prior after a static start (defines G)");
-  s.field("static_gravity_follows_bias", static_gravity_follows_bias,
-          "static start: gravity prior tied to attitude and accelerometer bias as the window "
-          "measured them (R^T g - b)");
-  s.field("static_gravity_floor_rad", static_gravity_floor_rad,
-          "static start with static_gravity_follows_bias: independent gravity sigma on top");
   s.field("gyro_bias_sigma_radps", gyro_bias_sigma_radps, "gyro bias prior, moving start");
   s.field("gravity_sigma_rad", gravity_sigma_rad, "gravity direction prior, moving start");
   s.field("accel_bias_sigma_mps2", accel_bias_sigma_mps2);
@@ -61,30 +54,6 @@ std::optional<ImuInitResult> ImuInitializer::add(const ImuSample& sample) {
   }
   samples_.clear();
   return result;
-}
-
-void tie_gravity_to_static_specific_force(const State& x, double floor_rad, Covariance& P) {
-  // At rest the window fixes f = -R^T g + b. Keeping it under R = R Exp(dtheta),
-  // g <- g - [g]x B dg, b <- b + db: [R^T g]x dtheta - R^T [g]x B dg - db = 0, so
-  // dg = T [dtheta; db] with T = J^+ [[R^T g]x, -I], J = R^T [g]x B (3x2, rank 2; the
-  // pseudo-inverse drops the vertical row, which is the magnitude S2 does not carry).
-  const Eigen::Matrix<double, 3, 2> J = x.R.transpose() * hat(x.gravity) * s2_basis(x.gravity);
-  const Eigen::Matrix<double, 2, 3> J_pinv = (J.transpose() * J).inverse() * J.transpose();
-  Eigen::Matrix<double, 2, 6> T;
-  T.leftCols<3>() = J_pinv * hat(x.R.transpose() * x.gravity);
-  T.rightCols<3>() = -J_pinv;
-  Eigen::Matrix<double, 6, 6> source = Eigen::Matrix<double, 6, 6>::Zero();
-  source.topLeftCorner<3, 3>() = P.block<3, 3>(idx::rot, idx::rot);
-  source.bottomRightCorner<3, 3>() = P.block<3, 3>(idx::accel_bias, idx::accel_bias);
-  P.block<2, 2>(idx::gravity, idx::gravity) =
-      T * source * T.transpose() + Eigen::Matrix2d::Identity() * floor_rad * floor_rad;
-  const Eigen::Matrix<double, 2, 3> with_rot = T.leftCols<3>() * source.topLeftCorner<3, 3>();
-  const Eigen::Matrix<double, 2, 3> with_bias =
-      T.rightCols<3>() * source.bottomRightCorner<3, 3>();
-  P.block<2, 3>(idx::gravity, idx::rot) = with_rot;
-  P.block<3, 2>(idx::rot, idx::gravity) = with_rot.transpose();
-  P.block<2, 3>(idx::gravity, idx::accel_bias) = with_bias;
-  P.block<3, 2>(idx::accel_bias, idx::gravity) = with_bias.transpose();
 }
 
 ImuInitResult ImuInitializer::initialise(size_t count) const {
@@ -138,14 +107,10 @@ ImuInitResult ImuInitializer::initialise(size_t count) const {
       Eigen::Matrix3d::Identity() * gyro_bias_sigma * gyro_bias_sigma;
   P.block<3, 3>(idx::accel_bias, idx::accel_bias) =
       Eigen::Matrix3d::Identity() * std::pow(options_.accel_bias_sigma_mps2, 2);
-  if (r.static_start && options_.static_gravity_follows_bias) {
-    tie_gravity_to_static_specific_force(x, options_.static_gravity_floor_rad, P);
-  } else {
-    const double gravity_sigma =
-        r.static_start ? options_.static_gravity_sigma_rad : options_.gravity_sigma_rad;
-    P.block<2, 2>(idx::gravity, idx::gravity) =
-        Eigen::Matrix2d::Identity() * gravity_sigma * gravity_sigma;
-  }
+  const double gravity_sigma =
+      r.static_start ? options_.static_gravity_sigma_rad : options_.gravity_sigma_rad;
+  P.block<2, 2>(idx::gravity, idx::gravity) =
+      Eigen::Matrix2d::Identity() * gravity_sigma * gravity_sigma;
   P(idx::exposure, idx::exposure) = std::pow(options_.exposure_sigma, 2);
   P.block<kNumClockSystems, kNumClockSystems>(idx::clock, idx::clock).diagonal().setConstant(
       std::pow(options_.clock_bias_sigma_m, 2));

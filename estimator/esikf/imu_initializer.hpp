@@ -45,14 +45,6 @@ struct ImuInitOptions {
   // ATE 3.0 m with 1e-5 rad, 0.76 m with 2e-3 rad).
   double static_gyro_bias_sigma_radps = 5e-4;
   double static_gravity_sigma_rad = 2e-3;
-  // The window measures R^T g - b (the specific force at rest) to a fraction of a mm/s^2, not
-  // the attitude, gravity and bias apart. When set, a static start's gravity prior is that
-  // measurement's: the gravity direction follows the attitude's roll/pitch and the horizontal
-  // accelerometer bias exactly (plus static_gravity_floor_rad), so the filter keeps the one
-  // relation the window gave and does not learn it again, split its own way, from the young
-  // map. When not set, attitude, gravity and bias priors are independent (static_gravity_sigma_rad).
-  bool static_gravity_follows_bias = false;
-  double static_gravity_floor_rad = 1e-4;
   // A moving start has neither: zero gyro bias, and gravity from the mean specific force,
   // which is off by the mean acceleration, so gravity stays free to tilt.
   double gyro_bias_sigma_radps = 0.01;
@@ -80,11 +72,6 @@ struct ImuWhiteNoise {
   double gyro_radps_per_sqrt_hz = 0.0;
   double accel_mps2_per_sqrt_hz = 0.0;
 };
-
-// Sets P's gravity block and its cross-covariances with rotation and accelerometer bias so that
-// the specific force at rest, -R^T g + b, keeps the value x gives it to first order, whatever
-// the rotation and bias errors drawn from P's own blocks (ImuInitOptions::static_gravity_follows_bias).
-void tie_gravity_to_static_specific_force(const State& x, double floor_rad, Covariance& P);
 
 class ImuInitializer {
  public:

@@ -5,8 +5,6 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
-#include "core/lie.hpp"
-
 namespace livgo::esikf {
 
 void IteratedUpdateOptions::bind(ConfigSection& s) {
@@ -220,8 +218,7 @@ Covariance frozen_projector(const Linearization& lin, const NormalEquations& ne,
   const Eigen::Matrix3d weak_projector = ne.weak_positions * ne.weak_positions.transpose();
   Pi.block<3, 3>(idx::pos, idx::pos) = weak_projector;
   Pi.block<3, 3>(idx::vel, idx::vel) = weak_projector;
-  const bool weak_bias = lin.freeze_weak_motion == WeakMotionFreeze::with_accel_bias ||
-                         lin.freeze_weak_motion == WeakMotionFreeze::with_axis_acceleration;
+  const bool weak_bias = lin.freeze_weak_motion == WeakMotionFreeze::with_accel_bias;
   const Eigen::Index weak = weak_bias ? ne.weak_positions.cols() : 0;
   Eigen::Matrix<double, 3, Eigen::Dynamic> bias_dirs(3, weak + lin.held_accel_bias.cols());
   if (weak > 0) bias_dirs.leftCols(weak) = x.R.transpose() * ne.weak_positions;
@@ -235,33 +232,6 @@ Covariance frozen_projector(const Linearization& lin, const NormalEquations& ne,
     }
   }
   return Pi;
-}
-
-// With WeakMotionFreeze::with_axis_acceleration, the map from a step with the frozen
-// components removed to one that also keeps the acceleration along each weak direction d:
-// the bias along R^T d takes up what the rotation and gravity parts of the step change in
-// d^T a, a = R (f - b) + g with f - b = -R^T g (at rest; the gait averages out), whose
-// derivatives are [g]x R (rotation), -R (bias) and -[g]x B (gravity). None while bias
-// directions are held (the bias may not move at all then).
-Covariance axis_acceleration_keeper(const Linearization& lin, const NormalEquations& ne,
-                                    const State& x) {
-  Covariance keep = Covariance::Identity();
-  if (lin.freeze_weak_motion != WeakMotionFreeze::with_axis_acceleration ||
-      lin.held_accel_bias.cols() > 0) {
-    return keep;
-  }
-  const Eigen::Matrix3d g_hat = hat(x.gravity);
-  for (Eigen::Index i = 0; i < ne.weak_positions.cols(); ++i) {
-    const Eigen::Vector3d d = ne.weak_positions.col(i);
-    // d^T a changes by c_rot dtheta + c_grav dg - d^T R db; db += (R^T d)(c_rot dtheta + c_grav dg)
-    // cancels it (the weak directions are orthonormal, so each one's fix leaves the others).
-    const Eigen::RowVector3d c_rot = d.transpose() * g_hat * x.R;
-    const Eigen::RowVector2d c_grav = -d.transpose() * g_hat * s2_basis(x.gravity);
-    const Eigen::Vector3d bias_dir = x.R.transpose() * d;
-    keep.block<3, 3>(idx::accel_bias, idx::rot) += bias_dir * c_rot;
-    keep.block<3, 2>(idx::accel_bias, idx::gravity) += bias_dir * c_grav;
-  }
-  return keep;
 }
 
 }  // namespace
@@ -319,8 +289,7 @@ UpdateResult iterated_update(State& x, Covariance& P, MeasurementModel& model,
         // Schmidt update of the frozen directions: gain S K, S = I - Pi; with K H = M A and
         // K V K^T = M A M (M the full posterior, A the information):
         //   P+ = (I - S M A) P (I - S M A)^T + S M A M S^T.
-        const Covariance S = axis_acceleration_keeper(lin, ne, iterate) *
-                             (Covariance::Identity() - frozen_projector(lin, ne, iterate));
+        const Covariance S = Covariance::Identity() - frozen_projector(lin, ne, iterate);
         step = S * step;
         const Covariance SMA = S * posterior_cov * ne.HtVH;
         const Covariance I_SMA = Covariance::Identity() - SMA;

@@ -17,9 +17,6 @@ enum class WeakMotionFreeze : std::uint8_t {
   off,                // nothing: the rows' corrections reach p, v and biases along d
   position_velocity,  // p and v along d
   with_accel_bias,    // also the accelerometer bias along R^T d
-  // also the acceleration along d that the model R (f - b) + g gives at rest (f - b = -R^T g):
-  // the bias along R^T d takes up what the rotation and gravity corrections would change there
-  with_axis_acceleration,
 };
 
 // A model linearised at one state: residual r = z - h(x), Jacobian of h over the error-state

@@ -31,12 +31,9 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
           EnumNames<esikf::WeakMotionFreeze>{
               {"off", esikf::WeakMotionFreeze::off},
               {"position_velocity", esikf::WeakMotionFreeze::position_velocity},
-              {"with_accel_bias", esikf::WeakMotionFreeze::with_accel_bias},
-              {"with_axis_acceleration", esikf::WeakMotionFreeze::with_axis_acceleration}},
+              {"with_accel_bias", esikf::WeakMotionFreeze::with_accel_bias}},
           "along a dropped position direction the update does not correct position and "
-          "velocity (position_velocity), nor the accelerometer bias along it (with_accel_bias), "
-          "nor the acceleration along it: the bias takes up the tilt and gravity corrections "
-          "(with_axis_acceleration)");
+          "velocity (position_velocity), nor the accelerometer bias along it (with_accel_bias)");
   s.field("hold_accel_bias_until_turn_deg", hold_accel_bias_until_turn_deg,
           "the update leaves the horizontal accelerometer bias alone until the rig has "
           "turned by this much about gravity, deg (0: off)");

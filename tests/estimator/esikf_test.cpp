@@ -329,69 +329,6 @@ TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
   }
 }
 
-// with_axis_acceleration: the prior correlates the rotation about y and the gravity with p_z,
-// so the z row tilts both, and with them the acceleration along the dropped x that the model
-// R (f - b) + g gives at rest. The bias along R^T x takes that up: the acceleration along x
-// stays (to second order in the step), where with_accel_bias lets it move; the covariance is
-// the Joseph form of the edited gain.
-TEST(IteratedUpdate, FrozenAxisAccelerationKeepsTheAccelerationAlongTheWeakDirection) {
-  Covariance P0 = Covariance::Identity();
-  P0(idx::rot + 1, idx::pos + 2) = P0(idx::pos + 2, idx::rot + 1) = 0.01;
-  P0(idx::gravity, idx::pos + 2) = P0(idx::pos + 2, idx::gravity) = 0.004;
-  P0(idx::gravity + 1, idx::pos + 2) = P0(idx::pos + 2, idx::gravity + 1) = -0.003;
-  P0(idx::accel_bias, idx::pos + 2) = P0(idx::pos + 2, idx::accel_bias) = 0.2;
-  State x0;
-  x0.R = so3::exp(Eigen::Vector3d(0.02, -0.03, 0.4));
-  const Eigen::Vector3d f = -x0.R.transpose() * x0.gravity;  // at rest, zero bias
-  auto accel_x = [&](const State& y) { return (y.R * (f - y.accel_bias) + y.gravity).x(); };
-  using F = WeakMotionFreeze;
-  double moved_with_bias_only = 0.0;
-  for (const F freeze : {F::with_accel_bias, F::with_axis_acceleration}) {
-    State x = x0;
-    Covariance P = P0;
-    WeakDirectionModel model(100.0, 0.0);
-    EditedWeakDirectionModel frozen(model, [&](Linearization& l) { l.freeze_weak_motion = freeze; });
-    ASSERT_TRUE(iterated_update(x, P, frozen, IteratedUpdateOptions{}).applied);
-    EXPECT_NEAR(x.p.z(), 0.5, 1e-3);
-    EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
-    EXPECT_NEAR(x.v.x(), 0.0, 1e-12);
-    const double moved = accel_x(x) - accel_x(x0);
-    if (freeze == F::with_accel_bias) {
-      moved_with_bias_only = moved;
-      EXPECT_GT(std::abs(moved), 0.02);
-      continue;
-    }
-    EXPECT_LT(std::abs(moved), 0.02 * std::abs(moved_with_bias_only));
-    // Brute force: K over the z row, frozen rows zeroed, then the bias along R^T x given
-    // c_rot K_rot + c_grav K_grav, c the derivatives of the x acceleration.
-    Eigen::Matrix<double, 1, idx::dim> H = Eigen::Matrix<double, 1, idx::dim>::Zero();
-    H(0, idx::pos + 2) = 1.0;
-    const double v = 1e-4;
-    ErrorVector Ks = P0 * H.transpose() / ((H * P0 * H.transpose())(0, 0) + v);
-    Ks[idx::pos] = Ks[idx::vel] = 0.0;
-    const Eigen::Vector3d bias_dir = x0.R.transpose() * Eigen::Vector3d::UnitX();
-    Eigen::Vector3d kb = Ks.segment<3>(idx::accel_bias);
-    kb -= bias_dir * bias_dir.dot(kb);
-    Eigen::Matrix<double, 1, idx::dim> c = Eigen::Matrix<double, 1, idx::dim>::Zero();
-    const double h = 1e-6;
-    for (const int i : {idx::rot, idx::rot + 1, idx::rot + 2, idx::gravity, idx::gravity + 1}) {
-      ErrorVector d = ErrorVector::Zero();
-      d[i] = h;
-      c(0, i) = (accel_x(boxplus(x0, d)) - accel_x(boxplus(x0, -d))) / (2 * h);
-    }
-    Ks.segment<3>(idx::accel_bias) = kb + bias_dir * (c * Ks)(0, 0);
-    const Covariance IKH = Covariance::Identity() - Ks * H;
-    const Covariance expected = IKH * P0 * IKH.transpose() + v * Ks * Ks.transpose();
-    // The update linearises at its iterate, 5 mrad of rotation from x0 (the covariance moved
-    // there by the boxminus Jacobian, the take-up's R^T x and c evaluated there): position,
-    // velocity and gyro bias agree to 1e-6, the rest to 5e-3 (without the take-up the
-    // whole is 0.04 off).
-    const Eigen::Matrix<double, 9, 9> Pb = P.block<9, 9>(idx::pos, idx::pos);
-    EXPECT_LT((Pb - expected.block<9, 9>(idx::pos, idx::pos)).norm(), 1e-6);
-    EXPECT_LT((P - expected).norm(), 5e-3);
-  }
-}
-
 // Held accelerometer-bias directions (Linearization::held_accel_bias) are Schmidt states too,
 // also where they overlap the weak direction's frozen bias: here both hold the body's x, and
 // the projector must count it once (summed outer products would give it gain -K).
@@ -808,58 +745,6 @@ TEST(ImuInitializer, StaticStartFindsGravityAndGyroBias) {
   const Eigen::Vector3d f = result->state.R * (R.transpose() * Eigen::Vector3d(0, 0, 9.81));
   EXPECT_LT((f.normalized() - Eigen::Vector3d::UnitZ()).norm(), 2e-3);
   EXPECT_TRUE(result->covariance.allFinite());
-}
-
-TEST(ImuInitializer, TiedStaticPriorKeepsTheSpecificForceTheWindowMeasured) {
-  // A tilted static window, once with the attitude, gravity and accelerometer-bias priors
-  // independent and once with gravity tied to the other two. The horizontal part of the
-  // specific force at rest, -R^T g + b, is what the window measured: its variance under the
-  // prior, through a numerical Jacobian of boxplus, is the floor's when tied and the
-  // attitude's (0.02 rad x g) when not.
-  auto start = [](bool tie) {
-    ImuInitOptions options;
-    options.static_gravity_follows_bias = tie;
-    ImuInitializer init(options);
-    const Eigen::Matrix3d R = so3::exp(Eigen::Vector3d(0.2, -0.1, 0.3));
-    std::optional<ImuInitResult> result;
-    for (int i = 0; i < 400 && !result; ++i) {
-      ImuSample s;
-      s.t = Time::from_ns(i * 5000000LL);
-      s.gyro = Eigen::Vector3d(0.001, 0.0, 0.0);
-      s.accel = R.transpose() * Eigen::Vector3d(0, 0, 9.81) + Eigen::Vector3d(0.03, -0.02, 0.05);
-      result = init.add(s);
-    }
-    EXPECT_TRUE(result && result->static_start);
-    return *result;
-  };
-  auto horizontal_specific_force_variance = [](const ImuInitResult& r) {
-    const State& x = r.state;
-    const Eigen::Vector3d up = (x.R.transpose() * x.gravity).normalized();
-    const Eigen::Matrix3d horizontal = Eigen::Matrix3d::Identity() - up * up.transpose();
-    auto f = [&](const State& y) -> Eigen::Vector3d {
-      return horizontal * (-y.R.transpose() * y.gravity + y.accel_bias);
-    };
-    Eigen::Matrix<double, 3, idx::dim> H;
-    const double h = 1e-6;
-    for (int i = 0; i < idx::dim; ++i) {
-      ErrorVector d = ErrorVector::Zero();
-      d[i] = h;
-      H.col(i) = (f(boxplus(x, d)) - f(boxplus(x, -d))) / (2 * h);
-    }
-    return (H * r.covariance * H.transpose()).trace();
-  };
-  const ImuInitResult tied = start(true), independent = start(false);
-  const double g = 9.81, floor = ImuInitOptions{}.static_gravity_floor_rad;
-  EXPECT_LT(horizontal_specific_force_variance(tied), 2.5 * std::pow(g * floor, 2));
-  EXPECT_GT(horizontal_specific_force_variance(independent), std::pow(g * 0.02, 2));
-  // The attitude and bias priors themselves are the same; the whole prior stays a covariance.
-  const Covariance& P = tied.covariance;
-  const Covariance& Q = independent.covariance;
-  EXPECT_TRUE((P.block<3, 3>(idx::rot, idx::rot) == Q.block<3, 3>(idx::rot, idx::rot)));
-  EXPECT_TRUE((P.block<3, 3>(idx::accel_bias, idx::accel_bias) ==
-               Q.block<3, 3>(idx::accel_bias, idx::accel_bias)));
-  EXPECT_LT((P - P.transpose()).norm(), 1e-15);
-  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Covariance>(P).eigenvalues().minCoeff(), 0.0);
 }
 
 TEST(ImuInitializer, StillWindowIsStaticAtTheRigsOwnNoise) {
