@@ -39,6 +39,15 @@ lidar_update:
   # against 0.73 (0.17-3.21). Fused (dual rejection, seeds 1-18), median ENU / ATE 0.41 / 0.082
   # against 0.40 / 0.079 m.
   hold_accel_bias_until_turn_deg: 20
+  # Once the recent frames' smoothed position information has fallen below the floor, the floor
+  # is twice as high until it reaches 2 x 2500 again. In the corridor single frames at
+  # 2700-3400 m^-2 among frames at 1000-1600 passed the plain floor and kicked the axis velocity
+  # by 1-3 cm/s each (seed 4: three of them, 0.05 m/s within 3 s). Campus LIO over seeds 1-36:
+  # median 0.49 m, mean 0.62, worst 1.48 against 0.61 / 0.77 / 4.57 without it (better on 19 of
+  # 36; seeds 28-36: 0.67 against 0.70, worst 1.18 against 4.57); the corridor adds a median
+  # 0.54 m (rms 0.82) to its entry's dead reckoning, against 0.68 (rms 1.52). A factor of 3
+  # dropped the real directions of a half-open stretch and seed 23 diverged (81 m).
+  weak_floor_hysteresis: 2
 # A laid point inherits at most 5 cm of its pose's position sigma (the default inherits all of
 # it, as FAST-LIVO2 does). After the corridor's dead reckoning that sigma is metres, and the map
 # laid there gave almost no information once structure came back (seed 1 at the exit: lambda_min
