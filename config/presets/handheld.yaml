@@ -45,8 +45,9 @@ lidar_update:
   # by 1-3 cm/s each (seed 4: three of them, 0.05 m/s within 3 s). Campus LIO over seeds 1-36:
   # median 0.49 m, mean 0.62, worst 1.48 against 0.61 / 0.77 / 4.57 without it (better on 19 of
   # 36; seeds 28-36: 0.67 against 0.70, worst 1.18 against 4.57); the corridor adds a median
-  # 0.54 m (rms 0.82) to its entry's dead reckoning, against 0.68 (rms 1.52). A factor of 3
-  # dropped the real directions of a half-open stretch and seed 23 diverged (81 m).
+  # 0.54 m (rms 0.82) to its entry's dead reckoning, against 0.68 (rms 1.52). At a factor of 3
+  # the raised floor (7500) dropped the frames that would have pulled back a velocity error
+  # taken at the first turn, and seed 23 diverged (81 m).
   weak_floor_hysteresis: 2
 # A laid point inherits at most 5 cm of its pose's position sigma (the default inherits all of
 # it, as FAST-LIVO2 does). After the corridor's dead reckoning that sigma is metres, and the map

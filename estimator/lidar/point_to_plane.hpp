@@ -34,11 +34,10 @@ struct PointToPlaneOptions {
   double weak_floor_hysteresis = 1.0;
   // The smoothed information (times min_information) that lowers the raised floor again; 0:
   // weak_floor_hysteresis (the raised floor itself). 1 keeps the floor raised exactly while
-  // the recent frames are weak on average, so a single frame marginally above the floor there
-  // (a corridor's axis at 2700-3400 m^-2 among frames at 1000-1600) is dropped as well, and
-  // structure that comes back at the floor is used again at once: a raised floor held until
-  // 3 x 2500 m^-2 dropped the real directions of a half-open stretch for seconds and one
-  // campus seed diverged (README, "The corridor's single frames").
+  // the recent frames are weak on average. Measured on the campus walk (README, "The
+  // corridor's single frames") and used by no preset: at 1 the floor comes down wherever the
+  // corridor's smoothed information touches the plain floor, and the single frames above it
+  // kick the axis velocity again (up to 5.5 m added in the corridor against 1.8 at 0).
   double weak_floor_release = 0.0;
   // Along a dropped position direction, what the update leaves to the IMU
   // (Linearization::freeze_weak_motion): off, position_velocity or with_accel_bias. Off:
