@@ -23,10 +23,7 @@ void PointToPlaneOptions::bind(ConfigSection& s) {
   s.field("weak_floor_hysteresis", weak_floor_hysteresis,
           "once the smoothed position information, after reaching this many times "
           "min_information, falls below min_information, the floor is this many times higher "
-          "until the information reaches weak_floor_release times min_information (1: off)");
-  s.field("weak_floor_release", weak_floor_release,
-          "smoothed position information, times min_information, that lowers the raised floor "
-          "again (0: weak_floor_hysteresis)");
+          "until the information reaches it again (1: off)");
   s.field("plane_noise_factor", plane_noise_factor,
           "position directions with less information than this times the planes' normal "
           "noise alone gives follow the IMU, 0: off");
@@ -68,10 +65,9 @@ void validate(const PointToPlaneOptions& o) {
   require(!std::isnan(o.min_information), "min_information must be a number");
   require(std::isfinite(o.hold_accel_bias_until_turn_deg) && o.hold_accel_bias_until_turn_deg <= 180.0,
           "hold_accel_bias_until_turn_deg must be at most 180 (0: off)");
-  require(o.weak_floor_release == 0.0 ||
-              (o.weak_floor_release >= 1.0 &&
-               o.weak_floor_release <= std::max(1.0, o.weak_floor_hysteresis)),
-          "weak_floor_release must be 0 (the raised floor) or between 1 and weak_floor_hysteresis");
+  // std::max(1.0, NaN) is 1: a NaN factor would switch the hysteresis off without a word.
+  require(std::isfinite(o.weak_floor_hysteresis),
+          "weak_floor_hysteresis must be a finite number (1 or less: off)");
 }
 
 AccelBiasHold next_accel_bias_hold(const PointToPlaneOptions& options, AccelBiasHold hold,
@@ -105,15 +101,8 @@ WeakFloorState next_weak_floor_state(const PointToPlaneOptions& options, WeakFlo
                                      double smoothed_position_information) {
   const double factor = std::max(1.0, options.weak_floor_hysteresis);
   if (factor <= 1.0) return {};
-  const double release =
-      options.weak_floor_release > 0.0 ? std::min(options.weak_floor_release, factor) : factor;
-  const double info = smoothed_position_information;
-  if (info >= factor * options.min_information) state.armed = true;
-  if (info >= release * options.min_information) {
-    state.raised = false;
-  } else if (state.armed && info < options.min_information) {
-    state.raised = true;
-  }
+  if (smoothed_position_information >= factor * options.min_information) return {true, false};
+  if (state.armed && smoothed_position_information < options.min_information) state.raised = true;
   return state;
 }
 

@@ -32,13 +32,6 @@ struct PointToPlaneOptions {
   // corridor's axis flickers between 600 and 1800 m^-2). 1: off. Off: campus LIO median ATE
   // over seeds 1-18 1.30 m off, 1.13 m at 3 (README, "Seeds no setting was chosen on").
   double weak_floor_hysteresis = 1.0;
-  // The smoothed information (times min_information) that lowers the raised floor again; 0:
-  // weak_floor_hysteresis (the raised floor itself). 1 keeps the floor raised exactly while
-  // the recent frames are weak on average. Measured on the campus walk (README, "The
-  // corridor's single frames") and used by no preset: at 1 the floor comes down wherever the
-  // corridor's smoothed information touches the plain floor, and the single frames above it
-  // kick the axis velocity again (up to 5.5 m added in the corridor against 1.8 at 0).
-  double weak_floor_release = 0.0;
   // Along a dropped position direction, what the update leaves to the IMU
   // (Linearization::freeze_weak_motion): off, position_velocity or with_accel_bias. Off:
   // campus LIO median over seeds 1-18 1.30 m; with_accel_bias and min_information 2500: 1.11,
@@ -74,7 +67,7 @@ void validate(const PointToPlaneOptions& options);
 // The weak-direction hysteresis (PointToPlaneOptions::weak_floor_hysteresis). It arms once
 // the smoothed position information has reached the raised floor (a young map's first frames,
 // weak because the map is, are left alone); armed, the raised floor holds from a frame below
-// min_information until one at or above weak_floor_release (by default the raised floor).
+// min_information until one at or above the raised floor.
 struct WeakFloorState {
   bool armed = false;
   bool raised = false;

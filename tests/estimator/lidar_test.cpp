@@ -280,27 +280,6 @@ TEST(PointToPlane, WeakDirectionFloorHasHysteresis) {
   s = step(s, 3000.0);  // structure is back
   EXPECT_FALSE(s.raised);
   EXPECT_TRUE(s.armed);
-  // Released at the plain floor: raised exactly while the smoothed information is below it.
-  o.weak_floor_release = 1.0;
-  s = step(s, 900.0);
-  EXPECT_TRUE(s.raised);
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, s), 3000.0);
-  s = step(s, 999.0);
-  EXPECT_TRUE(s.raised);
-  s = step(s, 1000.0);  // back at the floor: the plain floor again
-  EXPECT_FALSE(s.raised);
-  EXPECT_TRUE(s.armed);
-  EXPECT_DOUBLE_EQ(weak_direction_floor(o, s), 1000.0);
-  EXPECT_TRUE(step(s, 999.0).raised);
-  // Not armed yet (a young map): the release level does not raise the floor either.
-  EXPECT_FALSE(step({}, 500.0).raised);
-  EXPECT_FALSE(step(step({}, 1500.0), 500.0).raised);
-  o.weak_floor_release = 2.0;  // between: raised below 1000, released at 2000
-  s = step({true, false}, 900.0);
-  EXPECT_TRUE(s.raised);
-  EXPECT_TRUE(step(s, 1999.0).raised);
-  EXPECT_FALSE(step(s, 2000.0).raised);
-  o.weak_floor_release = 0.0;
   o.weak_floor_hysteresis = 0.5;  // below 1 means off, never a lower floor
   EXPECT_FALSE(step({true, true}, 10.0).raised);
   EXPECT_DOUBLE_EQ(weak_direction_floor(o, {true, true}), 1000.0);
@@ -458,14 +437,13 @@ TEST(PointToPlane, OptionsThatNoUpdateCanUseAreRejected) {
   o.min_information = std::nan("");
   EXPECT_THROW(validate(o), Error);
   o = PointToPlaneOptions{};
-  o.weak_floor_hysteresis = 2.0;
-  for (const double release : {0.0, 1.0, 1.5, 2.0}) {
-    o.weak_floor_release = release;
-    EXPECT_NO_THROW(validate(o)) << release;
+  for (const double factor : {0.5, 1.0, 2.0}) {
+    o.weak_floor_hysteresis = factor;
+    EXPECT_NO_THROW(validate(o)) << factor;
   }
-  for (const double release : {std::nan(""), -1.0, 0.5, 2.5}) {
-    o.weak_floor_release = release;
-    EXPECT_THROW(validate(o), Error) << release;
+  for (const double factor : {std::nan(""), HUGE_VAL}) {
+    o.weak_floor_hysteresis = factor;
+    EXPECT_THROW(validate(o), Error) << factor;
   }
 }
 
