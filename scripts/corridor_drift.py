@@ -17,6 +17,12 @@ model's R(f - b) + g sees them) and prints:
 Their difference is what the corridor itself added: the LiDAR's updates (its axis
 information is plane-fit noise there) and the bias walk. Needs the frames.csv columns
 velocity_*, accel_bias_* and gravity_*.
+
+    scripts/corridor_drift.py RUNS LOGS -f 4 -n 1 --frames 130 136 [--kick 0.004]
+
+prints every frame instead: its weakest position information (lambda_min_position) and the
+velocity and position errors along the axis, marking the frames that moved the velocity error
+by more than --kick m/s (the corridor's single frames above the weak-direction floor).
 """
 import argparse
 import csv
@@ -53,17 +59,18 @@ def gnss_time_offset(scenario_yaml):
     return 0.0
 
 
-def seed_figures(run, log, entry, exit_, axis):
+def load_run(run, log):
+    """The run's estimate, its frames and the truth, with G aligned to ENU by an SE3 fit over
+    the first 128 s."""
     gt = load(f"{log}/groundtruth.tum")
-    tg, t0 = gt[:, 0], gt[0, 0]
     offset = gnss_time_offset(f"{log}/scenario.yaml")
     est = load(f"{run}/trajectory_local.tum")
     est[:, 0] += offset
-    bias_truth = load(f"{log}/truth_imu_bias.csv", delimiter=",", skiprows=1)
+    t0 = gt[0, 0]
     first = est[:, 0] < t0 + 128.0
     if first.sum() < 10:
         fail(f"{run}/trajectory_local.tum: fewer than 10 poses in the first 128 s")
-    truth_first = np.stack([np.interp(est[first, 0], tg, gt[:, i]) for i in (1, 2, 3)], 1)
+    truth_first = np.stack([np.interp(est[first, 0], gt[:, 0], gt[:, i]) for i in (1, 2, 3)], 1)
     R_align, t_align = se3_fit(est[first, 1:4], truth_first)
     try:
         rows = [r for r in csv.DictReader(open(f"{run}/frames.csv")) if r["status"] == "ok"]
@@ -72,7 +79,43 @@ def seed_figures(run, log, entry, exit_, axis):
         fail(f"{run}/frames.csv: cannot read ({e})")
     if not rows:
         fail(f"{run}/frames.csv: no frame with status ok")
-    v_truth = np.gradient(gt[:, 1:4], tg, axis=0)
+    return dict(gt=gt, tg=gt[:, 0], t0=t0, offset=offset, est=est, R_align=R_align,
+                t_align=t_align, rows=rows, times=times,
+                v_truth=np.gradient(gt[:, 1:4], gt[:, 0], axis=0))
+
+
+def frame_kicks(run, log, first, last, axis, kick):
+    """Per frame from FIRST to LAST (scenario seconds): the weakest position information and the
+    velocity and position errors along the axis; a frame whose velocity error moved by more
+    than KICK m/s is marked."""
+    d = load_run(run, log)
+    est, gt, tg = d["est"], d["gt"], d["tg"]
+    previous = None
+    for r, t in zip(d["rows"], d["times"]):
+        if not d["t0"] + first <= t <= d["t0"] + last:
+            continue
+        i, j = int(np.argmin(abs(est[:, 0] - t))), int(np.argmin(abs(tg - t)))
+        try:
+            v = np.array([float(r["velocity_" + k]) for k in "xyz"])
+            information = float(r["lambda_min_position"])
+        except (KeyError, ValueError) as e:
+            fail(f"{run}/frames.csv: missing velocity or lambda_min_position columns ({e})")
+        v_error = (d["R_align"] @ v - d["v_truth"][j])[axis]
+        p_error = (d["R_align"] @ est[i, 1:4] + d["t_align"] - gt[j, 1:4])[axis]
+        moved = 0.0 if previous is None else v_error - previous
+        previous = v_error
+        mark = "  <- kick" if abs(moved) > kick else ""
+        print(f"{t - d['t0']:7.1f} s  lambda_min {information:9.0f} m^-2  velocity error "
+              f"{v_error:+.3f} m/s (moved {moved:+.4f})  position error {p_error:+.3f} m{mark}")
+
+
+def seed_figures(run, log, entry, exit_, axis):
+    d = load_run(run, log)
+    gt, tg, t0, est = d["gt"], d["tg"], d["t0"], d["est"]
+    R_align, t_align, rows, times = d["R_align"], d["t_align"], d["rows"], d["times"]
+    v_truth = d["v_truth"]
+    offset = d["offset"]
+    bias_truth = load(f"{log}/truth_imu_bias.csv", delimiter=",", skiprows=1)
 
     def state_at(rel):
         t_want = t0 + rel
@@ -110,7 +153,19 @@ def main():
     ap.add_argument("--entry", type=float, default=131.0)
     ap.add_argument("--exit", type=float, default=167.0)
     ap.add_argument("--axis", type=int, default=0, help="ENU axis of the corridor (0: east)")
+    ap.add_argument("--frames", type=float, nargs=2, metavar=("FIRST_S", "LAST_S"),
+                    help="print every frame between these scenario seconds instead")
+    ap.add_argument("--kick", type=float, default=0.004,
+                    help="with --frames, mark a velocity error that moved more than this, m/s")
     a = ap.parse_args()
+    if a.frames:
+        if a.frames[1] <= a.frames[0]:
+            fail("--frames wants FIRST_S before LAST_S")
+        for k in range(a.first, a.first + a.seeds):
+            print(f"seed {k}:")
+            frame_kicks(f"{a.runs}/seed_{k}", f"{a.logs}/campus_seed_{k}", a.frames[0],
+                        a.frames[1], a.axis, a.kick)
+        return
     if a.seeds < 1 or a.first < 1 or a.exit <= a.entry:
         fail("want -f, -n >= 1 and --exit after --entry")
     added, entry_accel = [], []
