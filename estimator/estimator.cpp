@@ -49,6 +49,17 @@ void EstimatorLimits::bind(ConfigSection& s) {
           "turn rate allowed across an IMU gap (widens the attitude prior)");
 }
 
+void LioMapOffsetOptions::bind(ConfigSection& s) {
+  s.field("enable", enable,
+          "GNSS off: in a long weak stretch the map laid along the directions the LiDAR drops "
+          "follows the pose (a map-offset state), so the velocity seen after it corrects the "
+          "stretch's drift; with smoother.enable the LIO run is smoothed too");
+  s.field("min_weak_s", min_weak_s,
+          "the map follows the pose once the smoothed position information has been below "
+          "lidar_update.min_information this long (shorter stretches: the map seen again "
+          "after them holds the pose)");
+}
+
 void VisualOptions::bind(ConfigSection& s) {
   s.field("enable", enable, "visual photometric update (not in this build yet)");
 }
@@ -79,6 +90,9 @@ Estimator::Estimator(EstimatorOptions options)
       map_(std::make_unique<lidar::VoxelMap>(options_.voxel_map)),
       degeneracy_(options_.degeneracy) {
   lidar::validate(options_.lidar_update);
+  if (!(std::isfinite(options_.lio_map_offset.min_weak_s) && options_.lio_map_offset.min_weak_s >= 0.0)) {
+    throw Error("lio_map_offset.min_weak_s must be a finite number of seconds >= 0");
+  }
   if (options_.gnss.enable) {
     gnss_ = std::make_unique<fusion::GnssFusion>(options_.gnss, options_.rig.gnss.lever_arm_guess,
                                                  options_.degeneracy.threshold);
@@ -195,6 +209,11 @@ void Estimator::feed_imu(const ImuSample& sample) {
       have_last_imu_ = true;
       initialized_ = true;
       events_.push_back("initialised at " + state_.t.to_iso_gpst() + ": " + init->summary);
+      // A LIO run with the map offset is smoothed from here (a fusion run from its
+      // georeference).
+      if (!gnss_ && map_offset_estimated() && options_.smoother.enable) {
+        smoother_.begin(state_, covariance_);
+      }
     }
     // Scans that ended before the initial state cannot be used.
     while (!scans_.empty() && initialized_ && scans_.front().end <= state_.t) {
@@ -342,15 +361,26 @@ void Estimator::set_map_offset_walk() {
   // The map drifts from ENU while it is built from poses the LiDAR cannot hold (degenerate
   // scans: the pose dead-reckons, and so does the map it lays down); a structured scene
   // re-observes the map it has and keeps it where it is.
+  if (!gnss_) return;  // LIO: the map follows the pose only where the LiDAR cannot hold it
   const fusion::GnssFusionOptions& o = gnss_->options();
   const double scale = last_degeneracy_.degenerate ? 1.0 : o.map_offset_walk_structured_scale;
   noise_.map_offset_walk_horizontal = scale * o.map_offset_walk_horizontal_m;
   noise_.map_offset_walk_vertical = scale * o.map_offset_walk_vertical_m;
 }
 
-void Estimator::tie_map_to_weak_directions(const esikf::Covariance& information) {
-  const double limit = gnss_->options().map_offset_follow_information;
-  if (!(limit > 0.0)) return;
+bool Estimator::lio_weak_stretch_long_enough(Time t, double smoothed_position_information) {
+  if (gnss_) return true;  // the fusion ties every weak frame (its GNSS holds the offset)
+  if (smoothed_position_information >= options_.lidar_update.min_information) {
+    weak_stretch_start_.reset();
+    return false;
+  }
+  if (!weak_stretch_start_) weak_stretch_start_ = t;
+  return diff_seconds(t, *weak_stretch_start_) >= options_.lio_map_offset.min_weak_s;
+}
+
+Eigen::Matrix3d Estimator::weak_map_directions(const esikf::Covariance& information,
+                                               double limit) const {
+  if (!(limit > 0.0)) return Eigen::Matrix3d::Zero();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(
       information.block<3, 3>(esikf::idx::pos, esikf::idx::pos));
   Eigen::Matrix3d weak = Eigen::Matrix3d::Zero();
@@ -360,9 +390,14 @@ void Estimator::tie_map_to_weak_directions(const esikf::Covariance& information)
       weak += u * u.transpose();
     }
   }
+  return weak;
+}
+
+void Estimator::tie_map_offset(const Eigen::Matrix3d& weak) {
   if (weak.isZero()) return;
   esikf::ConsiderBlock* anchor = tdcp_anchor();
   esikf::tie_map_offset_to_position(covariance_, weak, anchor ? &anchor->cross : nullptr);
+  smoother_.apply_transition(esikf::map_offset_tie_transition(weak));
 }
 
 std::vector<esikf::State> Estimator::smoothed_frames() const {
@@ -493,6 +528,7 @@ void Estimator::process_scan(const LidarScan& scan) {
   // The frame lays no map: its update's state was invalid, or the start moved (the map
   // restarts with the next frame, undistorted at the new speed).
   bool lays_no_map = false;
+  Eigen::Matrix3d tie_weak = Eigen::Matrix3d::Zero();  // the map offset's tie (below)
   if (!map_started_) {
     r.status = FrameStatus::first_frame;
     if (options_.start_motion.enable && !start_checked_) first_scan_ = FirstScan{body, state_};
@@ -507,6 +543,10 @@ void Estimator::process_scan(const LidarScan& scan) {
       update_options.min_information =
           std::max(update_options.min_information, gnss_->options().lidar_min_information);
     }
+    // Once the GNSS resolves the map offset, a weak direction of p - m is left to it: nothing
+    // is frozen or held then.
+    const bool gnss_holds_map = gnss_ && map_offset_estimated();
+    if (gnss_holds_map) update_options.freeze_weak_motion = esikf::WeakMotionFreeze::off;
     lidar::PointToPlaneModel model(*map_, body, body_cov, covariance_, update_options,
                                    map_offset_estimated());
     const bool was_held = lidar::holds_accel_bias(options_.lidar_update, accel_bias_hold_);
@@ -516,7 +556,8 @@ void Estimator::process_scan(const LidarScan& scan) {
       events_.push_back("horizontal accelerometer bias estimated from " + state_.t.to_iso_gpst() +
                         " on (the rig has turned)");
     }
-    model.hold_horizontal_accel_bias(lidar::holds_accel_bias(options_.lidar_update, accel_bias_hold_));
+    model.hold_horizontal_accel_bias(
+        !gnss_holds_map && lidar::holds_accel_bias(options_.lidar_update, accel_bias_hold_));
     const esikf::UpdateResult u =
         esikf::iterated_update(state_, covariance_, model, options_.update, tdcp_anchor());
     r.points_matched = model.matched();
@@ -541,14 +582,18 @@ void Estimator::process_scan(const LidarScan& scan) {
     if (map_offset_estimated()) {
       set_map_offset_walk();
       // The map this frame lays (below) is placed at the pose along its weak directions.
-      if (!lays_no_map) {
-        tie_map_to_weak_directions(r.status == FrameStatus::ok ? u.information
-                                                               : esikf::Covariance::Zero());
+      const bool long_stretch = lio_weak_stretch_long_enough(r.t, r.degeneracy.smoothed_position);
+      if (!lays_no_map && long_stretch) {
+        tie_weak = weak_map_directions(
+            r.status == FrameStatus::ok ? u.information : esikf::Covariance::Zero(),
+            gnss_ ? gnss_->options().map_offset_follow_information
+                  : update_options.min_information);
       }
     }
   }
   r.timings.update_ms = ms_since(t0);
   smoother_.add(predicted, predicted_cov, state_, covariance_, true);
+  tie_map_offset(tie_weak);  // after the node: it changes the offset from here on
 
   t0 = Clock::now();
   // imu_only frames extend the map too (as FAST-LIVO2 does): without it a map that lost

@@ -51,6 +51,30 @@ struct VisualOptions {
   void bind(ConfigSection& s);
 };
 
+// YAML section `lio_map_offset`. GNSS off: the map laid along the position directions the
+// LiDAR update drops (below lidar_update.min_information) follows the pose. The map offset
+// (NavState::map_offset) becomes a state that takes the pose's error along those directions,
+// so that the LiDAR after a corridor measures the pose against the map the corridor laid,
+// not against G, and the pose in G stays the IMU's dead reckoning. When the LiDAR holds the
+// motion again, the velocity it sees corrects that dead reckoning: in the filter through the
+// correlation the dead reckoning built between velocity and position, and, with
+// smoother.enable (which then records the LIO run from the initialisation), over the whole
+// stretch. Off by default; config/presets/handheld.yaml turns it on.
+//
+// Only in long weak stretches: the offset is one vector for the whole map, so a map laid at a
+// drifted pose and the older map seen again after a short stretch (a turn under trees, a
+// walk past a single facade) would disagree through it. The older map then holds the pose,
+// as without this option. A corridor or a tunnel leaves it behind. The stretch is timed from
+// when the smoothed position information (lidar::Degeneracy) fell below
+// lidar_update.min_information; the frames before min_weak_s lay their map as absolute,
+// which along the weak directions constrains nothing later, so the tie at min_weak_s still
+// hands the offset the whole stretch's drift.
+struct LioMapOffsetOptions {
+  bool enable = false;
+  double min_weak_s = 15.0;
+  void bind(ConfigSection& s);
+};
+
 struct EstimatorOptions {
   esikf::PropagationOptions propagation;
   esikf::IteratedUpdateOptions update;
@@ -64,6 +88,7 @@ struct EstimatorOptions {
   fusion::GnssFusionOptions gnss;
   VisualOptions visual;
   esikf::RtsSmootherOptions smoother;
+  LioMapOffsetOptions lio_map_offset;
   RigOptions rig;
 
   // Visits (section name, options) for every section the estimator reads, `rig` included.
@@ -82,6 +107,7 @@ struct EstimatorOptions {
     visit("gnss", gnss);
     visit("visual", visual);
     visit("smoother", smoother);
+    visit("lio_map_offset", lio_map_offset);
   }
 };
 
@@ -208,16 +234,29 @@ class Estimator {
   // A moving start: this velocity and its covariance (cross terms cleared), and the map
   // restarts with the next frame (the scans so far were undistorted at the old velocity).
   void restart_at_velocity(const Eigen::Vector3d& velocity, const Eigen::Matrix3d& covariance);
-  // NavState::map_offset is a state: after the georeference, when a walk rate is set.
+  // NavState::map_offset is a state: after the georeference, when a walk rate is set; in a
+  // LIO run (GNSS off) with lio_map_offset.
   bool map_offset_estimated() const {
-    return gnss_ && gnss_->georeferenced() && gnss_->estimates_map_offset();
+    if (!gnss_) return options_.lio_map_offset.enable;
+    return gnss_->georeferenced() && gnss_->estimates_map_offset();
   }
   void set_map_offset_walk();  // the offset's process noise for the scene the LiDAR sees
-  // GnssFusionOptions::map_offset_follow_information, from the frame's LiDAR information.
-  void tie_map_to_weak_directions(const esikf::Covariance& information);
+  // The projector onto the directions where the frame's LiDAR information is below `limit`
+  // (GnssFusionOptions::map_offset_follow_information after the georeference, the update's
+  // floor in a LIO run): the map offset takes the position's error along them.
+  Eigen::Matrix3d weak_map_directions(const esikf::Covariance& information, double limit) const;
+  // LIO: whether the weak stretch this frame is in has lasted lio_map_offset.min_weak_s
+  // (always true with GNSS on); tracks the stretch's start.
+  bool lio_weak_stretch_long_enough(Time t, double smoothed_position_information);
+  std::optional<Time> weak_stretch_start_;
+  // Ties the map offset to the position along `weak` (a projector; zero: nothing), in the
+  // filter and, as a transition, in the smoother's record.
+  void tie_map_offset(const Eigen::Matrix3d& weak);
   esikf::State state_;
   esikf::Covariance covariance_ = esikf::Covariance::Identity();
-  esikf::RtsRecorder smoother_;  // active between the georeference and a re-localisation
+  // Active between the georeference (LIO with lio_map_offset: the initialisation) and a
+  // re-localisation.
+  esikf::RtsRecorder smoother_;
   ImuSample last_imu_;  // the IMU sample at state_.t (interpolated at scan ends)
   bool have_last_imu_ = false;
   // Sum of the velocity changes the IMU propagation applied (no update moves it): the GNSS

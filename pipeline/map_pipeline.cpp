@@ -454,8 +454,11 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   }
 
   progress.begin_stage("writing outputs", 0.95, 1.0);
-  // After the georeference the outputs are the smoothed run (options.estimator.smoother).
-  const RunSmoothing smoothing = apply_smoothing(estimator.smoothed_frames(), trajectory, map);
+  // After the georeference (a LIO run with lio_map_offset: all of it) the outputs are the
+  // smoothed run (options.estimator.smoother); the filter's own trajectory is kept beside it.
+  const std::vector<esikf::State> smoothed = estimator.smoothed_frames();
+  if (!smoothed.empty()) eval::write_tum(folder.file("trajectory_filter.tum"), trajectory);
+  const RunSmoothing smoothing = apply_smoothing(smoothed, trajectory, map);
   frames.close(folder.file("frames.csv"));
   eval::write_tum(folder.file("trajectory_local.tum"), trajectory);
   const fusion::GnssFusion* fusion = estimator.gnss();
@@ -563,6 +566,15 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   stats["degenerate_fraction"] = summary.degenerate_fraction;
   stats["degeneracy_threshold"] = options.estimator.degeneracy.threshold;
   stats["events"] = summary.events;
+  if (smoothing.poses > 0 && !georeferenced) {
+    // A LIO run smoothed over its weak stretches (lio_map_offset with smoother.enable);
+    // trajectory_filter.tum has the filter's own poses.
+    stats["smoother"] = {{"poses", smoothing.poses},
+                         {"map_frames", smoothing.map_frames},
+                         {"position_change_rms_m", smoothing.position_rms_m},
+                         {"position_change_max_m", smoothing.position_max_m},
+                         {"rotation_change_max_deg", smoothing.rotation_max_deg}};
+  }
   nlohmann::json drops = nlohmann::json::object();
   for (const auto& [reason, n] : estimator.drops()) drops[reason] = n;
   stats["estimator_drops"] = drops;

@@ -26,18 +26,40 @@ struct NormalEquations {
   Eigen::Matrix<double, 3, Eigen::Dynamic> weak_positions;
 };
 
+int column_of(const Linearization& lin, int state_index) {
+  for (size_t c = 0; c < lin.columns.size(); ++c)
+    if (lin.columns[c] == state_index) return static_cast<int>(c);
+  return -1;
+}
+
 // The position part (unit, in G) of the dropped directions whose position share (in the
-// model's unscaled coordinates) is at least half, orthonormalised.
+// model's unscaled coordinates) is at least half, orthonormalised. Rows that also see the map
+// offset see p - m only: a dropped direction's position part is then its p - m part, and the
+// directions that move p and m together (unobservable by construction, always dropped) are
+// not weak positions.
 Eigen::Matrix<double, 3, Eigen::Dynamic> weak_position_directions(
     const Linearization& lin, const std::vector<Eigen::VectorXd>& dropped) {
-  int pos_col = -1;
-  for (size_t c = 0; c < lin.columns.size(); ++c)
-    if (lin.columns[c] == idx::pos) pos_col = static_cast<int>(c);
+  const int pos_col = column_of(lin, idx::pos);
+  const int offset_col = column_of(lin, idx::map_offset);
+  const int cols = static_cast<int>(lin.columns.size());
   std::vector<Eigen::Vector3d> out;
-  if (pos_col < 0 || pos_col + 3 > static_cast<int>(lin.columns.size())) return {};
+  if (pos_col < 0 || pos_col + 3 > cols) return {};
+  const bool relative = offset_col >= 0 && offset_col + 3 <= cols;
   for (const Eigen::VectorXd& x : dropped) {
     Eigen::Vector3d d = x.segment<3>(pos_col);
-    if (d.squaredNorm() < 0.5 * x.squaredNorm()) continue;
+    double total = x.squaredNorm();
+    if (relative) {
+      // The direction as the rows see it: rotation and p - m. Within the rows' null space
+      // the eigen-solver may mix a weak p - m direction with p + m ones; the p - m part is
+      // the weak direction either way, so it is normalised before the share test.
+      d -= x.segment<3>(offset_col);
+      total += d.squaredNorm() - x.segment<3>(pos_col).squaredNorm() -
+               x.segment<3>(offset_col).squaredNorm();
+      if (!(total > 1e-12 * x.squaredNorm())) continue;  // p and m together only
+      d /= std::sqrt(total);
+      total = 1.0;
+    }
+    if (d.squaredNorm() < 0.5 * total) continue;
     for (const Eigen::Vector3d& e : out) d -= e * e.dot(d);
     if (d.norm() < 0.3) continue;
     out.push_back(d.normalized());
@@ -218,6 +240,10 @@ Covariance frozen_projector(const Linearization& lin, const NormalEquations& ne,
   const Eigen::Matrix3d weak_projector = ne.weak_positions * ne.weak_positions.transpose();
   Pi.block<3, 3>(idx::pos, idx::pos) = weak_projector;
   Pi.block<3, 3>(idx::vel, idx::vel) = weak_projector;
+  // The map offset along d too: otherwise the rows would move p - m along d through m.
+  if (column_of(lin, idx::map_offset) >= 0) {
+    Pi.block<3, 3>(idx::map_offset, idx::map_offset) = weak_projector;
+  }
   const bool weak_bias = lin.freeze_weak_motion == WeakMotionFreeze::with_accel_bias;
   const Eigen::Index weak = weak_bias ? ne.weak_positions.cols() : 0;
   Eigen::Matrix<double, 3, Eigen::Dynamic> bias_dirs(3, weak + lin.held_accel_bias.cols());

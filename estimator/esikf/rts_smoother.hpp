@@ -40,6 +40,11 @@ class RtsRecorder {
 
   // The propagation's error-state transition since the last node (Phi := F Phi).
   Covariance* transition() { return active_ ? &transition_ : nullptr; }
+  // A deterministic change of the error state right after the last node (the map offset's tie
+  // to the position, esikf::map_offset_tie_transition): Phi := T Phi.
+  void apply_transition(const Covariance& T) {
+    if (active_) transition_ = T * transition_;
+  }
   // A node: the prediction to its time (state and covariance before its update) and the
   // posterior after it (the same when the node had no update). `frame` marks LiDAR frames.
   void add(const State& predicted, const Covariance& predicted_cov, const State& posterior,

@@ -122,6 +122,13 @@ void tie_map_offset_to_position(Covariance& P, const Eigen::Matrix3d& weak,
   if (cross) apply_rows(*cross);
 }
 
+Covariance map_offset_tie_transition(const Eigen::Matrix3d& weak) {
+  Covariance T = Covariance::Identity();
+  T.block<3, 3>(idx::map_offset, idx::pos) = weak;
+  T.block<3, 3>(idx::map_offset, idx::map_offset) = Eigen::Matrix3d::Identity() - weak;
+  return T;
+}
+
 bool is_valid(const State& x) {
   const bool finite = x.R.allFinite() && x.p.allFinite() && x.v.allFinite() &&
                       x.gyro_bias.allFinite() && x.accel_bias.allFinite() &&

@@ -74,6 +74,10 @@ Eigen::Matrix3d map_relative_position_covariance(const Covariance& P, bool map_o
 // mean moves, and where weak is 0 the covariance stays as it was.
 void tie_map_offset_to_position(Covariance& P, const Eigen::Matrix3d& weak,
                                 Eigen::Matrix<double, idx::dim, Eigen::Dynamic>* cross);
+// The same as the error-state transition T (P' = T P T^T): the identity but for the map
+// offset's rows. A smoother takes it as part of the transition to the next node: the tie is a
+// change of the offset from then on, not a fact about the offset before it.
+Covariance map_offset_tie_transition(const Eigen::Matrix3d& weak);
 
 // True when every field is finite and R is a rotation (within 1e-6).
 bool is_valid(const State& x);

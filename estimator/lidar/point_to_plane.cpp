@@ -183,12 +183,12 @@ bool PointToPlaneModel::linearize(const esikf::State& x, bool reassociate,
   const int cols = estimate_map_offset_ ? 9 : 6;
   out.columns = {rot, rot + 1, rot + 2, pos, pos + 1, pos + 2};
   out.min_information = options_.min_information;
-  // With the map offset estimated (after the georeference) a weak direction is one of p - m,
-  // which the GNSS resolves: nothing is frozen then.
-  out.freeze_weak_motion =
-      estimate_map_offset_ ? esikf::WeakMotionFreeze::off : options_.freeze_weak_motion;
+  // With the map offset estimated a weak direction is one of p - m (the update freezes p, v
+  // and m along it). The caller turns the freeze and the hold off where the GNSS resolves
+  // those states (after the georeference).
+  out.freeze_weak_motion = options_.freeze_weak_motion;
   out.held_accel_bias.resize(3, 0);
-  if (hold_accel_bias_ && !estimate_map_offset_) {
+  if (hold_accel_bias_) {
     out.held_accel_bias = x.R.transpose() * esikf::s2_basis(x.gravity);
   }
   out.column_scale.resize(cols);

@@ -100,7 +100,8 @@ class PointToPlaneModel : public esikf::MeasurementModel {
   // points_imu: undistorted points in the IMU frame at scan end, cov_imu their covariance in
   // that frame. The prior covariance widens the matching gate by the pose uncertainty.
   // estimate_map_offset: the rows also touch the map-offset columns (once the offset is a
-  // state, after the georeference); otherwise the offset is a constant of the model.
+  // state: after the georeference, or in a LIO run with lio_map_offset); otherwise the offset
+  // is a constant of the model.
   PointToPlaneModel(const VoxelMap& map, const std::vector<Eigen::Vector3d>& points_imu,
                     const std::vector<Eigen::Matrix3d>& cov_imu, const esikf::Covariance& prior,
                     const PointToPlaneOptions& options, bool estimate_map_offset = false);

@@ -329,6 +329,73 @@ TEST(IteratedUpdate, FrozenWeakMotionIsASchmidtUpdate) {
   }
 }
 
+// With the map offset among the columns the rows see p - m: a weak direction is one of p - m,
+// and the freeze holds p, v and m along it; the directions that move p and m together (no row
+// sees them) are not weak positions. Rows: z of p - m (kept), x of p - m (information 10,
+// below the floor of 100: dropped, frozen); y of p - m has no row: dropped, frozen too.
+TEST(IteratedUpdate, FrozenWeakMotionOfAMapRelativeModelHoldsTheOffsetToo) {
+  Covariance P0 = Covariance::Identity();
+  P0(idx::vel, idx::pos + 2) = P0(idx::pos + 2, idx::vel) = 0.3;
+  P0(idx::map_offset, idx::pos + 2) = P0(idx::pos + 2, idx::map_offset) = 0.2;
+  P0(idx::pos + 1, idx::pos + 2) = P0(idx::pos + 2, idx::pos + 1) = 0.25;
+  P0(idx::map_offset + 2, idx::pos) = P0(idx::pos, idx::map_offset + 2) = 0.1;
+  // WeakDirectionModel's rows on p - m.
+  class RelativeModel : public MeasurementModel {
+   public:
+    bool linearize(const State& x, bool, Linearization& out) override {
+      out.columns = {idx::pos, idx::pos + 1, idx::pos + 2,
+                     idx::map_offset, idx::map_offset + 1, idx::map_offset + 2};
+      const Eigen::Vector3d rel = x.p - x.map_offset;
+      out.residual.resize(2);
+      out.jacobian = Eigen::MatrixXd::Zero(2, 6);
+      out.variance.resize(2);
+      out.jacobian(0, 2) = 1.0;
+      out.jacobian(0, 5) = -1.0;
+      out.residual[0] = 0.5 - rel.z();
+      out.variance[0] = 1e-4;
+      out.jacobian(1, 0) = 1.0;
+      out.jacobian(1, 3) = -1.0;
+      out.residual[1] = 2.0 - rel.x();
+      out.variance[1] = 0.1;
+      out.min_information = 100.0;
+      out.column_scale = Eigen::VectorXd::Constant(6, std::sqrt(2.0));  // as PointToPlaneModel
+      out.freeze_weak_motion = WeakMotionFreeze::position_velocity;
+      return true;
+    }
+  };
+  State x;
+  Covariance P = P0;
+  RelativeModel relative;
+  const UpdateResult r = iterated_update(x, P, relative, IteratedUpdateOptions{});
+  ASSERT_TRUE(r.applied);
+  EXPECT_NEAR(x.p.z() - x.map_offset.z(), 0.5, 1e-3);
+  Eigen::Matrix<double, 1, idx::dim> H = Eigen::Matrix<double, 1, idx::dim>::Zero();
+  H(0, idx::pos + 2) = 1.0;
+  H(0, idx::map_offset + 2) = -1.0;
+  const double v = 1e-4;
+  const ErrorVector K = P0 * H.transpose() / ((H * P0 * H.transpose())(0, 0) + v);
+  ErrorVector Ks = K;
+  for (const int i : {idx::pos, idx::pos + 1, idx::vel, idx::vel + 1, idx::map_offset,
+                      idx::map_offset + 1}) {
+    Ks[i] = 0.0;
+  }
+  const Covariance IKH = Covariance::Identity() - Ks * H;
+  const Covariance expected = IKH * P0 * IKH.transpose() + v * Ks * Ks.transpose();
+  EXPECT_LT((P - expected).norm(), 1e-6);
+  EXPECT_NEAR(x.p.x(), 0.0, 1e-12);
+  EXPECT_NEAR(x.p.y(), 0.0, 1e-12);
+  EXPECT_NEAR(x.map_offset.x(), 0.0, 1e-12);
+  EXPECT_NEAR(x.v.x(), 0.0, 1e-12);
+  // Unfrozen, the correlations would have moved them.
+  EXPECT_GT(std::abs(K[idx::vel]), 0.1);
+  EXPECT_GT(std::abs(K[idx::pos + 1]), 0.1);
+  EXPECT_GT(std::abs(K[idx::map_offset]), 0.05);
+  // z is not frozen: p and m move there.
+  EXPECT_NEAR(x.p.z(), Ks[idx::pos + 2] * 0.5, 1e-6);
+  EXPECT_NEAR(x.map_offset.z(), Ks[idx::map_offset + 2] * 0.5, 1e-6);
+  EXPECT_NEAR(x.p.x(), Ks[idx::pos] * 0.5, 1e-12);
+}
+
 // Held accelerometer-bias directions (Linearization::held_accel_bias) are Schmidt states too,
 // also where they overlap the weak direction's frozen bias: here both hold the body's x, and
 // the projector must count it once (summed outer products would give it gain -K).

@@ -361,7 +361,8 @@ TEST(PointToPlane, MapOffsetKeepsTheWeakDirectionRule) {
 // The model hands lidar_update.freeze_weak_motion to the update: over a bare floor the
 // horizontal position is dropped, and a prior that correlates the horizontal velocity with
 // the height lets the floor's height correction move that velocity unless it is frozen. With
-// the map offset estimated (after the georeference) nothing is frozen.
+// the map offset estimated the weak directions are those of p - m, and the freeze holds p, v
+// and m along them (lio_map_offset; after the georeference the estimator turns it off).
 TEST(PointToPlane, FreezeWeakMotionKeepsTheHorizontalVelocityOverAFloor) {
   const FloorScene f = floor_scene(0.0);
   esikf::State x0;
@@ -382,13 +383,18 @@ TEST(PointToPlane, FreezeWeakMotionKeepsTheHorizontalVelocityOverAFloor) {
     EXPECT_TRUE(r.applied);
     EXPECT_GT(r.dropped_directions, 0);
     EXPECT_LT(std::abs(x.p.z()), 0.01);
+    if (with_offset && freeze != esikf::WeakMotionFreeze::off) {
+      EXPECT_NEAR(x.map_offset.x(), 0.0, 1e-9);
+      EXPECT_NEAR(x.p.x(), x0.p.x(), 1e-9);
+    }
     return x.v.x();
   };
   using F = esikf::WeakMotionFreeze;
   EXPECT_GT(std::abs(velocity_x(F::off, false)), 0.01);  // 0.05 m of height at 0.5 correlation
   EXPECT_NEAR(velocity_x(F::position_velocity, false), 0.0, 1e-9);
   EXPECT_NEAR(velocity_x(F::with_accel_bias, false), 0.0, 1e-9);
-  EXPECT_GT(std::abs(velocity_x(F::with_accel_bias, true)), 0.01);
+  EXPECT_GT(std::abs(velocity_x(F::off, true)), 0.01);
+  EXPECT_NEAR(velocity_x(F::with_accel_bias, true), 0.0, 1e-9);
 }
 
 // The horizontal accelerometer-bias hold: released once the heading about gravity has
@@ -448,8 +454,8 @@ TEST(PointToPlane, OptionsThatNoUpdateCanUseAreRejected) {
 }
 
 // The model hands the held directions to the update: the bias's two directions perpendicular
-// to gravity, in the body frame; none once the map offset is estimated (the GNSS resolves
-// the bias then).
+// to gravity, in the body frame, with or without the map offset (the estimator stops holding
+// once the GNSS resolves the bias).
 TEST(PointToPlane, HeldAccelBiasIsTheHorizontalPlaneInTheBody) {
   const FloorScene f = floor_scene(0.0);
   esikf::State x;
@@ -460,10 +466,6 @@ TEST(PointToPlane, HeldAccelBiasIsTheHorizontalPlaneInTheBody) {
     model.hold_horizontal_accel_bias(true);
     esikf::Linearization lin;
     ASSERT_TRUE(model.linearize(x, true, lin));
-    if (with_offset) {
-      EXPECT_EQ(lin.held_accel_bias.cols(), 0);
-      continue;
-    }
     ASSERT_EQ(lin.held_accel_bias.cols(), 2);
     const Eigen::Vector3d up_body = -(x.R.transpose() * x.gravity).normalized();
     for (int c = 0; c < 2; ++c) {
