@@ -57,6 +57,17 @@ lidar_update:
 # against 0.60; better on 14 of 27. Seeds 1-18 at 0 / 2 / 10 / 20 cm: 1.23, 0.81, 0.89, 1.03.
 voxel_map:
   laid_position_sigma_max_m: 0.05
+# LIO (GNSS off): once the LiDAR has held no position along some direction for 15 s (a
+# corridor, a tunnel: longer than the walk's 8-11 s under trees or past a single facade, after
+# which the older map is seen again and holds the pose), the map laid along that direction
+# follows the pose (a map-offset state), so the velocity the LiDAR sees again after the
+# stretch corrects the stretch's drift; the smoother below then carries the correction back
+# over the stretch. Simulated campus walk, LIO ATE over seeds 1-36 with the settings above:
+# median 0.245 m (mean 0.355, worst 1.73), under 0.3 m on 20 of 36, against 0.494 (0.624,
+# 1.48) and 6 of 36 without it; better on 26 of 36. The filter alone (trajectory_filter.tum)
+# gains nothing (median 0.468): its first scans after the corridor overshoot the velocity.
+lio_map_offset:
+  enable: true
 # The outputs after the georeference are the run smoothed backwards (Rauch-Tung-Striebel):
 # the correction the fixes after a corridor bring reaches the poses inside it. Simulated
 # campus walk (40 s corridor), with the tie above (before the floor): ATE 0.43 -> 0.14 m
