@@ -23,6 +23,14 @@ velocity_*, accel_bias_* and gravity_*.
 prints every frame instead: its weakest position information (lambda_min_position) and the
 velocity and position errors along the axis, marking the frames that moved the velocity error
 by more than --kick m/s (the corridor's single frames above the weak-direction floor).
+
+    scripts/corridor_drift.py RUNS LOGS -n 27 --exit-velocity [--from 128.3] [--to 166.6]
+
+asks how much of the drift the velocity error at the corridor's end explains: per seed, the
+drift along the axis from --from (the last frame the LiDAR holds the axis) to --to (the last
+frame before the exit's scans correct the velocity) against (v_from + v_to) t / 2, the drift of
+a constant acceleration error with those end velocities. What is left is what a smoother that
+knows the velocity after the corridor could not recover.
 """
 import argparse
 import csv
@@ -109,6 +117,27 @@ def frame_kicks(run, log, first, last, axis, kick):
               f"{v_error:+.3f} m/s (moved {moved:+.4f})  position error {p_error:+.3f} m{mark}")
 
 
+def exit_velocity_figures(run, log, first, last, axis):
+    """The axis drift from FIRST to LAST (scenario seconds) and the velocity errors there."""
+    d = load_run(run, log)
+    est, gt, tg, t0 = d["est"], d["gt"], d["tg"], d["t0"]
+
+    def at(rel):
+        k = int(np.argmin(abs(d["times"] - (t0 + rel))))
+        t, r = d["times"][k], d["rows"][k]
+        i, j = int(np.argmin(abs(est[:, 0] - t))), int(np.argmin(abs(tg - t)))
+        try:
+            v = np.array([float(r["velocity_" + c]) for c in "xyz"])
+        except (KeyError, ValueError) as e:
+            fail(f"{run}/frames.csv: missing velocity columns ({e})")
+        p_error = (d["R_align"] @ est[i, 1:4] + d["t_align"] - gt[j, 1:4])[axis]
+        return p_error, (d["R_align"] @ v - d["v_truth"][j])[axis]
+
+    p0, v0 = at(first)
+    p1, v1 = at(last)
+    return p1 - p0, v0, v1, 0.5 * (v0 + v1) * (last - first)
+
+
 def seed_figures(run, log, entry, exit_, axis):
     d = load_run(run, log)
     gt, tg, t0, est = d["gt"], d["tg"], d["t0"], d["est"]
@@ -157,7 +186,27 @@ def main():
                     help="print every frame between these scenario seconds instead")
     ap.add_argument("--kick", type=float, default=0.004,
                     help="with --frames, mark a velocity error that moved more than this, m/s")
+    ap.add_argument("--exit-velocity", action="store_true",
+                    help="the drift against what the end velocities explain (see above)")
+    ap.add_argument("--from", dest="from_s", type=float, default=128.3)
+    ap.add_argument("--to", dest="to_s", type=float, default=166.6)
     a = ap.parse_args()
+    if a.exit_velocity:
+        if a.seeds < 1 or a.first < 1 or a.to_s <= a.from_s:
+            fail("want -f, -n >= 1 and --to after --from")
+        drifts, left = [], []
+        for k in range(a.first, a.first + a.seeds):
+            drift, v0, v1, explained = exit_velocity_figures(
+                f"{a.runs}/seed_{k}", f"{a.logs}/campus_seed_{k}", a.from_s, a.to_s, a.axis)
+            drifts.append(abs(drift))
+            left.append(abs(drift - explained))
+            print(f"seed {k:2d}: drift {drift:+6.2f} m, velocity error {v0:+.3f} -> {v1:+.3f} m/s, "
+                  f"explained {explained:+6.2f} m, left {drift - explained:+6.2f} m")
+        drifts, left = np.array(drifts), np.array(left)
+        print(f"seeds {a.first}-{a.first + a.seeds - 1}: drift median |.| {np.median(drifts):.2f} m "
+              f"(rms {np.sqrt((drifts ** 2).mean()):.2f}); left median |.| {np.median(left):.2f} m "
+              f"(rms {np.sqrt((left ** 2).mean()):.2f})")
+        return
     if a.frames:
         if a.frames[1] <= a.frames[0]:
             fail("--frames wants FIRST_S before LAST_S")

@@ -158,6 +158,9 @@ TEST(EstimatorRobustness, LaidPointsInheritTheCappedPositionCovariance) {
     EstimatorOptions o = campus_log().options;
     o.lidar_update.min_information = 1e12;
     o.voxel_map.laid_position_sigma_max_m = cap;
+    // The map offset would take the position's error after 15 s of this (lio_map_offset: the
+    // points are then laid at the pose, with no covariance along the dropped directions).
+    o.lio_map_offset.enable = false;
     const RunResult r = run([](ingest::SensorMessage&) { return true; }, &o);
     expect_all_finite(r);
     std::vector<double> lambda;
@@ -175,6 +178,48 @@ TEST(EstimatorRobustness, LaidPointsInheritTheCappedPositionCovariance) {
   const double wide = late_lambda(1e3);  // above every sigma: no cap, up to rounding
   EXPECT_NEAR(wide, uncapped, 1e-3 * uncapped);
   EXPECT_GT(capped, 10.0 * uncapped);  // 11530 against 16 m^-2 when written
+}
+
+// lio_map_offset ties the map offset to the position only once a weak stretch has lasted
+// min_weak_s: with every position direction left to the IMU (a floor no scan reaches) the
+// offset keeps its start-up sigma (1 mm) for the first 5 s, then follows the position's
+// dead-reckoned sigma; never with a longer threshold.
+TEST(EstimatorRobustness, MapOffsetFollowsThePoseOnlyInALongWeakStretch) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const auto offset_sigma = [&](double min_weak_s) {
+    EstimatorOptions o = campus_log().options;
+    o.lidar_update.min_information = 1e12;
+    o.lio_map_offset.enable = true;
+    o.lio_map_offset.min_weak_s = min_weak_s;
+    const RunResult r = run([](ingest::SensorMessage&) { return true; }, &o);
+    expect_all_finite(r);
+    std::vector<std::pair<double, double>> out;  // (seconds in, offset sigma / position sigma)
+    for (const auto& f : r.frames) {
+      if (f.status != FrameStatus::ok) continue;
+      const double t = diff_seconds(f.t, campus_log().messages.front().t);
+      const double so = std::sqrt(f.covariance(esikf::idx::map_offset, esikf::idx::map_offset));
+      const double sp = std::sqrt(f.covariance(esikf::idx::pos, esikf::idx::pos));
+      out.emplace_back(t, so / sp);
+    }
+    return out;
+  };
+  const auto tied = offset_sigma(5.0);
+  ASSERT_GT(tied.size(), 50u);
+  int early = 0, late = 0;
+  for (const auto& [t, ratio] : tied) {
+    if (t < 4.0) {
+      ++early;
+      EXPECT_LT(ratio, 0.5) << t;
+    } else if (t > 8.0) {
+      ++late;
+      EXPECT_NEAR(ratio, 1.0, 1e-3) << t;
+    }
+  }
+  EXPECT_GT(early, 10);
+  EXPECT_GT(late, 10);
+  for (const auto& [t, ratio] : offset_sigma(1e9)) {
+    if (t > 8.0) EXPECT_LT(ratio, 0.5) << t;
+  }
 }
 
 // lidar_update.hold_accel_bias_until_turn_deg reaches the update: the 20 s log walks one

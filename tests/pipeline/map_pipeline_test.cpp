@@ -308,6 +308,39 @@ TEST(MapPipeline, SmootherReplacesThePosesAfterTheGeoreference) {
   EXPECT_LT(rb, ra + 0.05);
 }
 
+// A LIO run with lio_map_offset and the smoother: the outputs are the smoothed run and the
+// filter's poses are kept beside them; without the map offset neither.
+TEST(MapPipeline, LioWithTheMapOffsetIsSmoothedFromTheStart) {
+  LIVGO_REQUIRE_LIO_LOG();
+  const std::string log = test::lio_log_dir();
+  auto options = options_for(log);
+  options.estimator.gnss.enable = false;
+  options.estimator.smoother.enable = true;
+  options.estimator.lio_map_offset.enable = false;
+  const fs::path plain_out = scratch("lio_no_offset");
+  map_campus_log(options, plain_out);
+  EXPECT_FALSE(fs::exists(plain_out / "trajectory_filter.tum"));
+  const auto plain = nlohmann::json::parse(std::ifstream(plain_out / "stats.json"));
+  EXPECT_FALSE(plain.contains("smoother"));
+
+  options.estimator.lio_map_offset.enable = true;
+  const fs::path out = scratch("lio_offset");
+  const auto summary = map_campus_log(options, out);
+  const auto stats = nlohmann::json::parse(std::ifstream(out / "stats.json"));
+  ASSERT_TRUE(stats.contains("smoother"));
+  const int poses = stats["smoother"]["poses"].get<int>();
+  EXPECT_GT(poses, static_cast<int>(summary.frames_ok) - 5);
+  EXPECT_EQ(stats["smoother"]["map_frames"].get<int>(), poses);
+  const eval::Trajectory filtered = eval::read_tum((out / "trajectory_filter.tum").string());
+  const eval::Trajectory smoothed = eval::read_tum((out / "trajectory_local.tum").string());
+  ASSERT_EQ(filtered.poses.size(), smoothed.poses.size());
+  EXPECT_LT((filtered.poses.back().position - smoothed.poses.back().position).norm(), 1e-6);
+  // Against the truth (SE3-aligned): not worse than the filter by more than a centimetre.
+  const double a = test::lio_ate_m(filtered, log), b = test::lio_ate_m(smoothed, log);
+  std::cout << "campus 20 s LIO ATE: filter " << a << " m, smoothed " << b << " m\n";
+  EXPECT_LT(b, a + 0.01);
+}
+
 // Every re-fit of the time offset after the georeference is in stats.json (gnss.
 // time_offset_refinements), and the offset kept stays within the 10 ms asked of it.
 TEST(MapPipeline, TimeOffsetRefitsAreOnRecord) {
