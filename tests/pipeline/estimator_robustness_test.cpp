@@ -9,6 +9,7 @@
 #include <cmath>
 #include <variant>
 
+#include "core/error.hpp"
 #include "estimator/esikf/state.hpp"
 #include "estimator/estimator.hpp"
 #include "ingest/merged_stream.hpp"
@@ -178,6 +179,20 @@ TEST(EstimatorRobustness, LaidPointsInheritTheCappedPositionCovariance) {
   const double wide = late_lambda(1e3);  // above every sigma: no cap, up to rounding
   EXPECT_NEAR(wide, uncapped, 1e-3 * uncapped);
   EXPECT_GT(capped, 10.0 * uncapped);  // 11530 against 16 m^-2 when written
+}
+
+// A stretch length no stretch can have is refused when the estimator is made, not at the
+// first weak frame.
+TEST(EstimatorRobustness, MapOffsetStretchLengthMustBeFinite) {
+  EstimatorOptions o;
+  for (const double s : {0.0, 15.0}) {
+    o.lio_map_offset.min_weak_s = s;
+    EXPECT_NO_THROW(Estimator{o}) << s;
+  }
+  for (const double s : {-1.0, std::nan(""), HUGE_VAL}) {
+    o.lio_map_offset.min_weak_s = s;
+    EXPECT_THROW(Estimator{o}, Error) << s;
+  }
 }
 
 // lio_map_offset ties the map offset to the position only once a weak stretch has lasted
