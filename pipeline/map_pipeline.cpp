@@ -65,6 +65,14 @@ nlohmann::json timing_json(const TimingSummary& t) {
   return {{"median_ms", t.median_ms}, {"p95_ms", t.p95_ms}, {"max_ms", t.max_ms}};
 }
 
+nlohmann::json smoothing_json(const RunSmoothing& s) {
+  return {{"poses", s.poses},
+          {"map_frames", s.map_frames},
+          {"position_change_rms_m", s.position_rms_m},
+          {"position_change_max_m", s.position_max_m},
+          {"rotation_change_max_deg", s.rotation_max_deg}};
+}
+
 // Per-frame rows, written as frames come (the file is in the staging folder until commit).
 class FrameTable {
  public:
@@ -507,12 +515,8 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
     {
       std::ofstream out(folder.file("georef.json"));
       georef_out = georef_json(g);
-      georef_out["smoother"] = {{"enabled", options.estimator.smoother.enable},
-                                {"poses", smoothing.poses},
-                                {"map_frames", smoothing.map_frames},
-                                {"position_change_rms_m", smoothing.position_rms_m},
-                                {"position_change_max_m", smoothing.position_max_m},
-                                {"rotation_change_max_deg", smoothing.rotation_max_deg}};
+      georef_out["smoother"] = smoothing_json(smoothing);
+      georef_out["smoother"]["enabled"] = options.estimator.smoother.enable;
       georef_out["bootstrap_span"] = {{"smoothed", options.output.smooth_bootstrap},
                                       {"frames", bootstrap_span.by_pose.size()},
                                       {"gnss_fixes", bootstrap_span.fixes},
@@ -569,11 +573,7 @@ MapSummary run_map(const MapRequest& request, MapOptions options, Progress& prog
   if (smoothing.poses > 0 && !georeferenced) {
     // A LIO run smoothed over its weak stretches (lio_map_offset with smoother.enable);
     // trajectory_filter.tum has the filter's own poses.
-    stats["smoother"] = {{"poses", smoothing.poses},
-                         {"map_frames", smoothing.map_frames},
-                         {"position_change_rms_m", smoothing.position_rms_m},
-                         {"position_change_max_m", smoothing.position_max_m},
-                         {"rotation_change_max_deg", smoothing.rotation_max_deg}};
+    stats["smoother"] = smoothing_json(smoothing);
   }
   nlohmann::json drops = nlohmann::json::object();
   for (const auto& [reason, n] : estimator.drops()) drops[reason] = n;
