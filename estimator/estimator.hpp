@@ -52,7 +52,8 @@ struct VisualOptions {
 };
 
 // YAML section `lio_map_offset`. GNSS off: the map laid along the position directions the
-// LiDAR update drops (below lidar_update.min_information) follows the pose. The map offset
+// LiDAR update drops (below the floor it used: lidar_update.min_information, or the raised
+// floor of lidar_update.weak_floor_hysteresis) follows the pose. The map offset
 // (NavState::map_offset) becomes a state that takes the pose's error along those directions,
 // so that the LiDAR after a corridor measures the pose against the map the corridor laid,
 // not against G, and the pose in G stays the IMU's dead reckoning. When the LiDAR holds the
@@ -248,7 +249,7 @@ class Estimator {
   // LIO: whether the weak stretch this frame is in has lasted lio_map_offset.min_weak_s
   // (always true with GNSS on); tracks the stretch's start.
   bool lio_weak_stretch_long_enough(Time t, double smoothed_position_information);
-  std::optional<Time> weak_stretch_start_;
+  std::optional<Time> weak_stretch_start_;  // the weak stretch's first frame (LIO), if in one
   // Ties the map offset to the position along `weak` (a projector; zero: nothing), in the
   // filter and, as a transition, in the smoother's record.
   void tie_map_offset(const Eigen::Matrix3d& weak);
